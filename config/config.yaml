@@ -1,6 +1,6 @@
 # Default Monte Carlo DAF study (validated against workflow/schemas/config.schema.yaml, which
-# documents every key and its default).  `snakemake --cores 2` runs it in a few minutes:
-# two bridges x 60 events x road classes A-C = 360 coupled solves.
+# documents every key and its default).  `snakemake --cores 2` runs it in about a minute:
+# two bridges x (up to 60 free-flow events + 20 general + 20 busy platoons) x road classes A-C.
 study: default
 seed: 2026
 bridges:
@@ -17,12 +17,32 @@ bridges:
     modes: 20
     damping_ratio: 0.02
 traffic:
-  - name: two_way                   # one lane each way, M1-M7 uniform, TVDUM weights
+  - name: two_way                   # free-flowing: one lane each way, M1-M7 uniform, TVDUM weights
     sampler:
       n_vehicles: 60
       lanes: [{lane: 0, direction: 1}, {lane: 1, direction: -1}]
       spacing: {distribution: gamma, shape: 2.0, mean: 150.0}        # clear gap [m]
       speed: {distribution: uniform, min: 11.11, max: 27.78}        # 40-100 km/h [m/s]
+    events: {method: presence}      # single and multiple-presence events
+  # TVDUM Table 2 (src/bridgevbi/traffic/TVDUM_TABLE2.md): the deck is never empty, so the
+  # stream is cut into platoons of 20 consecutive vehicles (10 per lane), each a sample.
+  # One speed per lane: with mixed speeds in a lane the no-overlap rule would open the gaps.
+  - name: general                   # lognormal gaps, mean 12.6 m
+    sampler:
+      operation: general
+      n_vehicles: 200
+      lanes:
+        - {lane: 0, direction: 1, speed: {distribution: fixed, value: 22.22}}    # 80 km/h
+        - {lane: 1, direction: -1, speed: {distribution: fixed, value: 27.78}}   # 100 km/h
+    events: {method: platoon, vehicles_per_event: 20}
+  - name: busy                      # gamma gaps, mean 1.8 m
+    sampler:
+      operation: busy
+      n_vehicles: 200
+      lanes:
+        - {lane: 0, direction: 1, speed: {distribution: fixed, value: 11.11}}    # 40 km/h
+        - {lane: 1, direction: -1, speed: {distribution: fixed, value: 16.67}}   # 60 km/h
+    events: {method: platoon, vehicles_per_event: 20}
 road_classes: [A, B, C]
 events_per_bridge: 60
 lead_in_length: 50.0

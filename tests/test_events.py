@@ -176,3 +176,51 @@ def test_an_event_scenario_runs_through_the_engine():
     bound = total * L**3 / (48 * 5e9)                  # all the weight at midspan
     assert 0.2 * bound < -float(ds.static_displacement.min()) <= bound
     assert np.isfinite(ds.displacement.values).all()
+
+
+# ------------------------------------------------------------------ platoons (dense traffic)
+
+def test_platoons_are_runs_of_consecutive_vehicles_in_entry_order():
+    """Platoons of 4 from the 17 hand-built vehicles: 4 platoons of the vehicles sorted by
+    entry time (ties by row), the remainder of 1 dropped; each platoon placed so that its
+    first vehicle starts lead_in before the deck, its pair relations still counted."""
+    table = stream(HAND)
+    vehicles, summary = cut_events(table, L_BRIDGE, lead_in_length=30.0, method="platoon",
+                                   vehicles_per_event=4)
+    order = np.lexsort((np.arange(len(table)), table.entry_time_s.to_numpy()))
+    assert list(summary.event_id) == [0, 1, 2, 3]
+    assert set(summary.event_type) == {"platoon"} and (summary.n_vehicles == 4).all()
+    for eid in range(4):
+        rows = vehicles[vehicles.event_id == eid]
+        assert list(rows.vehicle_id) == list(table.vehicle_id.iloc[order[4 * eid:4 * eid + 4]])
+        # the first to reach its lead-in point starts exactly lead_in before the deck
+        lead = np.where(rows.direction > 0, -rows.position_m, rows.position_m - L_BRIDGE)
+        assert lead.min() == pytest.approx(30.0, abs=1e-9)
+    # relations inside a platoon are kept (rows 1-2 following, rows 5-6 staggered); the
+    # side-by-side pair of rows 3-4 is split between platoons 0 and 1 and counted in neither
+    assert summary.loc[0, "n_following"] == 1 and summary.loc[1, "n_staggered"] == 1
+    # side by side: rows 9 and 11 (platoon 2) and the overtaking rows 12-13 (platoon 3)
+    assert list(summary.n_side_by_side) == [0, 0, 1, 1]
+    assert len(vehicles) == 16
+
+
+def test_dense_stream_is_one_presence_event_but_many_platoons():
+    """TVDUM busy traffic (mean gap 1.8 m) on a 120 m deck is never empty: presence
+    cutting gives one event, platoon cutting gives n_vehicles / 20 samples."""
+    table = sampler.sample_traffic({"operation": "busy", "n_vehicles": 200}, seed=3)
+    _, presence = cut_events(table, 120.0)
+    _, platoons = cut_events(table, 120.0, method="platoon", vehicles_per_event=20)
+    assert len(presence) == 1 and len(platoons) == 10
+    assert platoons.max_on_deck.min() >= 8   # 120 m / (1.8 m gap + 10.1 m mean length) = 10
+
+
+@pytest.mark.parametrize("kwargs, key", [
+    ({"method": "platoon"}, "vehicles_per_event"),
+    ({"method": "platoon", "vehicles_per_event": 0}, "vehicles_per_event"),
+    ({"method": "platoon", "vehicles_per_event": 2.5}, "vehicles_per_event"),
+    ({"method": "windows"}, "method"),
+])
+def test_bad_grouping_names_the_key(kwargs, key):
+    with pytest.raises(ScenarioError) as err:
+        cut_events(stream(HAND), L_BRIDGE, **kwargs)
+    assert err.value.key == key

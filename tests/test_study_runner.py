@@ -260,3 +260,32 @@ def test_external_scheduler_gives_the_same_samples(reference, external_scheduler
     assert any(external_scheduler in line for line in lines)
     assert ext.attrs["worker_slots"] == 1
     xr.testing.assert_equal(ext.drop_vars(TIMING), ds.drop_vars(TIMING))
+
+
+def _worker_environment():
+    import os as _os
+    import sys as _sys
+
+    keys = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "MALLOC_TRIM_THRESHOLD_")
+    return {**{k: _os.environ.get(k) for k in keys}, "numpy_loaded": "numpy" in _sys.modules}
+
+
+def test_local_cluster_workers_are_pinned_to_one_thread(monkeypatch):
+    """The workers (forked from a forkserver) see one BLAS/OpenMP thread and dask's
+    MALLOC_TRIM_THRESHOLD_ removed, whatever the parent's environment says; the parent's
+    environment is left as it was."""
+    from bridgevbi.study.runner import _connect
+
+    monkeypatch.setenv("OMP_NUM_THREADS", "7")
+    client, cluster = _connect(None, 2)
+    try:
+        envs = client.run(_worker_environment)
+        threads = {w["nthreads"] for w in client.scheduler_info()["workers"].values()}
+    finally:
+        client.close()
+        cluster.close()
+    assert len(envs) == 2 and threads == {1}
+    for env in envs.values():
+        assert env["OMP_NUM_THREADS"] == env["OPENBLAS_NUM_THREADS"] == env["MKL_NUM_THREADS"] == "1"
+        assert env["MALLOC_TRIM_THRESHOLD_"] is None
+    assert os.environ["OMP_NUM_THREADS"] == "7"

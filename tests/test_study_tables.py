@@ -155,7 +155,7 @@ def test_missing_keys_and_responses_are_skipped():
                     coords={"station": [7.5]})
     ds["mean_speed"][0] = np.nan
     df = daf_summary(ds, speed_bands=(0, 50, 80, math.inf), margins=False)
-    assert df.attrs["skipped_keys"] == ["bridge", "event_type"]
+    assert df.attrs["skipped_keys"] == ["bridge", "traffic", "event_type"]
     assert list(df.columns[:4]) == ["station", "response", "road_class", "speed_band"]
     assert set(df.response) == {"displacement"}
     # speeds from mean_speed [m/s] x 3.6; lower band edge included; NaN speed -> "unknown"

@@ -73,7 +73,8 @@ def test_tables_and_figures(tiny_study, tmp_path):
     s = xr.open_dataset(tiny_study / "samples.nc")
     # the pooled row of displacement DAFs at the bridge's station equals the samples' mean
     pooled = summary[(summary.response == "displacement") & (summary.road_class == "all")
-                     & (summary.speed_band == "all") & (summary.event_type == "all")]
+                     & (summary.speed_band == "all") & (summary.event_type == "all")
+                     & (summary.traffic == "all")]
     assert len(pooled) == 1
     assert float(pooled["mean"].iloc[0]) == pytest.approx(float(s.daf_displacement.mean()), rel=1e-5)
     codes = read_frame(tiny_study / "tables" / "code_comparison.csv")

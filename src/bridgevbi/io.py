@@ -37,6 +37,24 @@ def _netcdf_safe(ds: xr.Dataset) -> xr.Dataset:
     return out
 
 
+def _to_netcdf(ds: xr.Dataset, path) -> None:
+    """``ds.to_netcdf(path)`` (NetCDF4) with a process-local write lock.
+
+    Inside a dask.distributed client or worker xarray guards every NetCDF write with a
+    ``distributed.Lock``, one round trip to the scheduler per acquisition; with the
+    scheduler in a process that shares the cores with busy workers that made a 30 kB
+    chunk file take 0.2 s instead of 0.02 s.  The datasets written here are in memory
+    (numpy, not dask arrays) and each file has one writer, so a local lock is enough.
+    """
+    try:
+        import dask
+    except ImportError:      # dask is optional: without it xarray uses a local lock anyway
+        _netcdf_safe(ds).to_netcdf(path, engine="netcdf4")
+        return
+    with dask.config.set(scheduler="synchronous"):
+        _netcdf_safe(ds).to_netcdf(path, engine="netcdf4")
+
+
 def write_atomic(path, write, suffix: str = ".tmp") -> Path:
     """Call ``write(tmp_path)`` on a temporary file beside ``path``, then rename it onto
     ``path``; on any error the temporary file is removed and ``path`` is untouched.
@@ -69,9 +87,34 @@ def write_text_atomic(path, text: str) -> Path:
     return write_atomic(path, write)
 
 
+def write_bytes_atomic(path, data: bytes) -> Path:
+    """Write ``data`` to ``path`` atomically (see :func:`write_atomic`)."""
+    def write(tmp):
+        with open(tmp, "wb") as fh:
+            fh.write(data)
+    return write_atomic(path, write)
+
+
+def netcdf_bytes(ds: xr.Dataset) -> bytes:
+    """The NetCDF4 file of ``ds`` as bytes (written through a private temporary file).
+
+    A dask worker serialises its results with this, so that the process that collects
+    them only writes bytes (:func:`write_bytes_atomic`) and the encoding runs in parallel
+    on the workers; the file is the one :func:`write_netcdf_atomic` would write.
+    """
+    fd, tmp = tempfile.mkstemp(prefix=".bridgevbi.", suffix=".nc")
+    os.close(fd)
+    try:
+        _to_netcdf(ds, tmp)
+        with open(tmp, "rb") as fh:
+            return fh.read()
+    finally:
+        os.unlink(tmp)
+
+
 def write_netcdf_atomic(ds: xr.Dataset, path) -> Path:
     """Write ``ds`` to ``path`` (NetCDF4) via a temporary file and an atomic rename."""
-    return write_atomic(path, lambda tmp: _netcdf_safe(ds).to_netcdf(tmp, engine="netcdf4"))
+    return write_atomic(path, lambda tmp: _to_netcdf(ds, tmp))
 
 
 def summary_lines(ds: xr.Dataset) -> list[str]:

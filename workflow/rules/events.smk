@@ -7,6 +7,7 @@ rule events:
         summary=f"{RESULTS}/events/{{bridge}}/{{traffic}}_summary.csv",
     params:
         lead_in=config["lead_in_length"],
+        events=lambda wc: canonical(TRAFFIC[wc.traffic]["events"]),
     conda:
         "../envs/bridgevbi.yaml"
     log:

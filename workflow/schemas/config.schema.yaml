@@ -52,6 +52,21 @@ properties:
       properties:
         name: {type: string, pattern: "^[A-Za-z0-9_.-]+$", description: Unique stream id.}
         sampler: {type: object, default: {}, description: Sampler configuration (its own seed is replaced by one spawned from the study seed).}
+        events:
+          type: object
+          additionalProperties: false
+          default: {method: presence}
+          description: >-
+            How the stream is cut into the study's events (bridgevbi.traffic.events.cut_events):
+            presence (default) gives multiple-presence events that start and end on an empty deck,
+            for free-flowing traffic; platoon gives runs of vehicles_per_event consecutive vehicles,
+            each simulated from an empty deck, for dense traffic (TVDUM general and busy) in which the
+            deck is never empty.
+          properties:
+            method: {enum: [presence, platoon], default: presence, description: "presence or platoon."}
+            vehicles_per_event: {type: integer, minimum: 1, description: "Vehicles per platoon (required by platoon)."}
+          if: {properties: {method: {const: platoon}}, required: [method]}
+          then: {required: [vehicles_per_event]}
   road_classes:
     type: array
     items: {enum: [A, B, C, D, E, F, G, H]}

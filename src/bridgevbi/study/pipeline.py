@@ -80,13 +80,30 @@ def deck_length(modal_path) -> float:
     return float(x[-1] - x[0])
 
 
-def events_stage(traffic_path, modal_path, output, summary_output, lead_in_length=50.0):
-    """Cut a traffic stream into events for one bridge; write vehicles and summary."""
+def events_stage(traffic_path, modal_path, output, summary_output, lead_in_length=50.0,
+                 events: dict | None = None):
+    """Cut a traffic stream into events for one bridge; write vehicles and summary.
+
+    ``events`` is the stream's ``events`` config entry, ``{"method": "presence"}``
+    (default) or ``{"method": "platoon", "vehicles_per_event": n}``
+    (:func:`bridgevbi.traffic.events.cut_events`)."""
     from bridgevbi.traffic.events import cut_events
     from bridgevbi.traffic.table import read_table, write_frame
 
+    events = dict(events or {})
+    method = events.pop("method", "presence")
+    n = events.pop("vehicles_per_event", None)
+    if events:
+        raise ScenarioError("traffic[].events", f"unknown keys {sorted(events)}; expected method, "
+                                                "vehicles_per_event")
     table = read_table(traffic_path)
-    vehicles, summary = cut_events(table, deck_length(modal_path), lead_in_length=lead_in_length)
+    try:
+        vehicles, summary = cut_events(table, deck_length(modal_path), lead_in_length=lead_in_length,
+                                       method=method, vehicles_per_event=n)
+    except ScenarioError as exc:
+        if exc.key not in ("method", "vehicles_per_event"):
+            raise
+        raise ScenarioError(f"traffic[].events.{exc.key}", exc.message) from None
     write_frame(summary, summary_output)
     return write_frame(vehicles, output)
 

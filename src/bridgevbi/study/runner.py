@@ -22,13 +22,14 @@ Resumability
     :func:`combine_chunks` reads it, so stale chunk files of an earlier, different study
     in the same folder are never mixed in.
 Low overhead
-    One dask task per chunk, not per sample; workers return the small summary datasets
-    and the calling process writes them while the workers go on.  With ``n_workers == 1``
-    and no scheduler, everything runs in-process without dask.
+    One dask task per chunk, not per sample; workers return their chunk already encoded
+    as NetCDF bytes and the calling process only writes them (and reads them back for the
+    final result) while the workers go on.  With ``n_workers == 1`` and no scheduler,
+    everything runs in-process without dask.
 
-A script that calls :func:`run_samples` with ``n_workers > 1`` must guard its top level
-with ``if __name__ == "__main__":``: dask starts its workers with the ``spawn`` method,
-which imports the main script again in every worker.
+A script that calls :func:`run_samples` with ``n_workers > 1`` should guard its top level
+with ``if __name__ == "__main__":``, as for any multiprocessing program (the workers are
+forked from a clean forkserver process, but a nanny restarting a worker may spawn it).
 
 Files are written by the calling process only, so an external cluster's workers need no
 shared file system, only the package installed.  Each worker should run one thread with
@@ -51,7 +52,7 @@ from typing import Callable
 import numpy as np
 import xarray as xr
 
-from bridgevbi.io import write_netcdf_atomic
+from bridgevbi.io import netcdf_bytes, write_bytes_atomic
 from bridgevbi.study.summary import select_time_history, summary_variables
 
 #: Environment of the workers of the LocalCluster: one BLAS/OpenMP thread per worker
@@ -139,9 +140,10 @@ def solve_chunk(first: int, scenarios: list, seeds: list, metadata: list, keep: 
         ``simulate_s`` (sum of simulate() wall times), ``kernel_s`` (sum of solver kernel
         times) and ``worker_s`` (wall time of the whole chunk) [s].
     """
+    started = time.time()
+    t0 = time.perf_counter()
     import bridgevbi
 
-    t0 = time.perf_counter()
     keep = set(keep)
     summaries, histories, sim_times = [], {}, []
     for j, (scenario, child, meta) in enumerate(zip(scenarios, seeds, metadata)):
@@ -162,8 +164,36 @@ def solve_chunk(first: int, scenarios: list, seeds: list, metadata: list, keep: 
                                        {"units": "s", "long_name": "wall time of bridgevbi.simulate"})
     stats = {"simulate_s": float(np.sum(sim_times)),
              "kernel_s": float(np.nansum(samples["solver_wall_time_s"].values)),
-             "worker_s": time.perf_counter() - t0}
+             "worker_s": time.perf_counter() - t0,
+             "started": started, "process": os.getpid()}
     return samples, histories, stats
+
+
+def solve_chunk_encoded(chunk: dict, scenarios: list, seeds: list, metadata: list
+                        ) -> tuple[bytes, dict, dict]:
+    """:func:`solve_chunk` for the chunk ``chunk`` of the manifest, with its results
+    already encoded as NetCDF files (runs on a worker).
+
+    Encoding on the workers keeps the collecting process, which shares the cores with
+    the workers of a local cluster, down to writing bytes.
+
+    Returns
+    -------
+    chunk_file : bytes
+        The chunk's samples file, with the attrs that mark it complete.
+    history_files : dict
+        ``{sample index: bytes}`` of the kept time histories.
+    stats : dict
+        As :func:`solve_chunk`, plus ``encode_s`` [s].
+    """
+    samples, histories, stats = solve_chunk(chunk["first"], scenarios, seeds, metadata, chunk["keep"])
+    te = time.perf_counter()
+    samples.attrs = {"complete": 1, "chunk_index": chunk["index"], "chunk_hash": chunk["hash"],
+                     "first_sample": chunk["first"], "n_samples": chunk["stop"] - chunk["first"]}
+    encoded = netcdf_bytes(samples), {i: netcdf_bytes(h) for i, h in histories.items()}
+    stats = {**stats, "encode_s": time.perf_counter() - te, "finished": time.time()}
+    stats["worker_s"] += stats["encode_s"]
+    return encoded[0], encoded[1], stats
 
 
 def _stack(summaries) -> xr.Dataset:
@@ -275,28 +305,38 @@ def run_samples(scenarios: list[dict], output_dir, chunk_size: int = 50, n_worke
     _write_json_atomic(out / MANIFEST, {**provenance, "n_samples": n, "chunk_size": chunk_size,
                                         "keep_histories": keep, "chunks": chunks})
 
-    todo = [c for c in chunks if not _chunk_complete(out, c)]
+    loaded = {}     # chunk file -> its samples, read back and checked
+    for c in chunks:
+        ds = _load_complete_chunk(out, c)
+        if ds is not None:
+            loaded[c["file"]] = ds
+    todo = [c for c in chunks if c["file"] not in loaded]
     reused = len(chunks) - len(todo)
     say(f"solve stage: {n} samples in {len(chunks)} chunk(s) of up to {chunk_size}; "
         f"{reused} chunk(s) complete from an earlier run, {len(todo)} to solve")
 
     timing = {"simulate_s": 0.0, "kernel_s": 0.0, "worker_s": 0.0, "write_s": 0.0}
     progress = _Progress(say, len(todo), sum(c["stop"] - c["first"] for c in todo))
+    spans = []      # (worker process, start, end) [s since the epoch] of each chunk solved
 
     def finish(chunk, result):
-        samples, histories, stats = result
+        chunk_file, history_files, stats = result
         tw = time.perf_counter()
-        _write_chunk(out, chunk, samples, histories)
+        _write_chunk(out, chunk, chunk_file, history_files)
+        # read back while the workers go on: the final combine then only concatenates
+        loaded[chunk["file"]] = _load_complete_chunk(out, chunk)
         timing["write_s"] += time.perf_counter() - tw
         for key in ("simulate_s", "kernel_s", "worker_s"):
             timing[key] += stats[key]
+        spans.append((stats["process"], stats["started"], stats["finished"]))
         progress.done(chunk["stop"] - chunk["first"])
 
     def args(c):
         a, b = c["first"], c["stop"]
-        return a, scenarios[a:b], seeds[a:b], metadata[a:b], c["keep"]
+        return c, scenarios[a:b], seeds[a:b], metadata[a:b]
 
     cluster_s = stop_s = 0.0
+    ready = time.time()
     if not todo:
         slots = 1
     elif scheduler_address is None and n_workers == 1:
@@ -304,7 +344,7 @@ def run_samples(scenarios: list[dict], output_dir, chunk_size: int = 50, n_worke
         say("running in-process (1 worker, no dask)")
         progress.start()
         for c in todo:
-            finish(c, solve_chunk(*args(c)))
+            finish(c, solve_chunk_encoded(*args(c)))
     else:
         from distributed import as_completed
 
@@ -313,12 +353,13 @@ def run_samples(scenarios: list[dict], output_dir, chunk_size: int = 50, n_worke
         try:
             slots = sum(w.get("nthreads", 1) for w in client.scheduler_info()["workers"].values()) or 1
             cluster_s = time.perf_counter() - tc
+            ready = time.time()
             say(f"dask: {slots} worker thread(s) at {client.scheduler.address} "
                 f"(ready in {cluster_s:.1f} s)")
             progress.start()
             # pure=False: unique keys, so a rerun on a long-lived scheduler never picks up
             # a cancelled or failed task of an earlier run
-            futures = {client.submit(solve_chunk, *args(c), pure=False): c for c in todo}
+            futures = {client.submit(solve_chunk_encoded, *args(c), pure=False): c for c in todo}
             try:
                 for future in as_completed(futures):
                     finish(futures[future], future.result())
@@ -345,11 +386,12 @@ def run_samples(scenarios: list[dict], output_dir, chunk_size: int = 50, n_worke
             stop_s = time.perf_counter() - ts
 
     tc = time.perf_counter()
-    result = combine_chunks(out)
+    result = combine_chunks(out, loaded)
     combine_s = time.perf_counter() - tc
     wall = time.perf_counter() - t_start
     computed = progress.samples_done
     share = 1.0 - timing["simulate_s"] / (slots * wall) if computed else float("nan")
+    first_task_s, tail_s = _schedule_gaps(spans, ready)
     result.attrs.update({
         "solve_wall_time_s": wall,
         "n_samples_computed": computed,
@@ -366,6 +408,8 @@ def run_samples(scenarios: list[dict], output_dir, chunk_size: int = 50, n_worke
         "cluster_stop_time_s": stop_s,
         "combine_time_s": combine_s,
         "outside_simulate_share": share,
+        "first_task_delay_s": first_task_s,
+        "tail_idle_core_s": tail_s,
     })
     say(timing_line(result.attrs))
     return result
@@ -382,8 +426,24 @@ def timing_line(attrs: dict) -> str:
             f"{100 * a['outside_simulate_share']:.1f} % [cluster start/stop {a['cluster_start_time_s']:.2f}/"
             f"{a['cluster_stop_time_s']:.2f} s, "
             f"workers idle {a['worker_slots'] * a['solve_wall_time_s'] - a['worker_time_s']:.2f} core-s, "
-            f"summaries {a['worker_summary_time_s']:.2f} s, writes {a['write_time_s']:.2f} s, "
+            f"first chunk started {a.get('first_task_delay_s', float('nan')):.2f} s after the cluster was "
+            f"ready, tail {a.get('tail_idle_core_s', float('nan')):.2f} core-s, "
+            f"summaries and encoding {a['worker_summary_time_s']:.2f} s, writes {a['write_time_s']:.2f} s, "
             f"final read {a['combine_time_s']:.2f} s]")
+
+
+def _schedule_gaps(spans, ready) -> tuple[float, float]:
+    """From the (process, start, end) of the solved chunks: the delay [s] from the cluster
+    being ready to the first chunk starting, and the idle core time [core-s] at the end
+    while the last chunks finish (the load imbalance of the chunking)."""
+    if not spans:
+        return float("nan"), float("nan")
+    first = min(s for _, s, _ in spans) - ready
+    last = {}
+    for proc, _, end in spans:
+        last[proc] = max(last.get(proc, end), end)
+    end = max(last.values())
+    return max(first, 0.0), float(sum(end - e for e in last.values()))
 
 
 def _check_request(scenarios, metadata, keep_histories, chunk_size, n_workers):
@@ -443,6 +503,12 @@ _WORKER_CONFIG = {
     # the statistical profiler interrupts the computing thread every 10 ms for the
     # dashboard, which this cluster does not have
     "distributed.worker.profile.enabled": False,
+    # Workers forked from a forkserver (started, single-threaded, inside _worker_environ
+    # with numpy already imported) instead of spawned: spawned workers made the cluster
+    # stop take 0.5 s against 0.07 s, 2.3 % of the default study's solve time.  Plain fork
+    # would also save the 0.65 s start, but forks the threaded parent (dask's event loop),
+    # which is not safe.
+    "distributed.worker.multiprocessing-method": "forkserver",
 }
 
 
@@ -507,33 +573,34 @@ def _sink(log) -> Callable[[str], None]:
 # --------------------------------------------------------------------------- files
 
 
-def _write_chunk(out: Path, chunk: dict, samples: xr.Dataset, histories: dict):
+def _write_chunk(out: Path, chunk: dict, chunk_file: bytes, history_files: dict):
     # histories first: a chunk file on disk then implies that its histories are there too
-    for i, h in histories.items():
-        write_netcdf_atomic(h, out / HISTORY_DIR / _history_file(i))
-    samples = samples.copy()
-    samples.attrs = {"complete": 1, "chunk_index": chunk["index"], "chunk_hash": chunk["hash"],
-                     "first_sample": chunk["first"], "n_samples": chunk["stop"] - chunk["first"]}
-    write_netcdf_atomic(samples, out / chunk["file"])
+    for i, h in history_files.items():
+        write_bytes_atomic(out / HISTORY_DIR / _history_file(int(i)), h)
+    write_bytes_atomic(out / chunk["file"], chunk_file)
 
 
 def _history_file(i):
     return f"sample_{i:06d}.nc"
 
 
-def _chunk_complete(out: Path, chunk: dict) -> bool:
+def _load_complete_chunk(out: Path, chunk: dict) -> xr.Dataset | None:
+    """The chunk's samples, loaded, if its file is complete and belongs to ``chunk``
+    (fingerprint, sample range, histories present); else None."""
     path = out / chunk["file"]
     if not path.is_file():
-        return False
+        return None
     try:
-        with xr.open_dataset(path, engine="netcdf4") as ds:
-            ok = (int(ds.attrs.get("complete", 0)) == 1
-                  and ds.attrs.get("chunk_hash") == chunk["hash"]
-                  and ds.sizes.get("sample") == chunk["stop"] - chunk["first"]
-                  and np.array_equal(ds["sample"].values, np.arange(chunk["first"], chunk["stop"])))
+        ds = xr.load_dataset(path, engine="netcdf4")
     except Exception:  # noqa: BLE001 - unreadable means not complete; it will be redone
-        return False
-    return ok and all((out / HISTORY_DIR / _history_file(i)).is_file() for i in chunk["keep"])
+        return None
+    ok = (int(ds.attrs.get("complete", 0)) == 1
+          and ds.attrs.get("chunk_hash") == chunk["hash"]
+          and ds.sizes.get("sample") == chunk["stop"] - chunk["first"]
+          and "sample" in ds.coords
+          and np.array_equal(ds["sample"].values, np.arange(chunk["first"], chunk["stop"])))
+    ok = ok and all((out / HISTORY_DIR / _history_file(i)).is_file() for i in chunk["keep"])
+    return ds if ok else None
 
 
 def _read_manifest(out: Path) -> dict:
@@ -543,13 +610,16 @@ def _read_manifest(out: Path) -> dict:
     return json.loads(path.read_text())
 
 
-def combine_chunks(output_dir) -> xr.Dataset:
+def combine_chunks(output_dir, loaded: dict | None = None) -> xr.Dataset:
     """The samples of all chunks listed in ``output_dir/manifest.json``, in study order.
 
     Parameters
     ----------
     output_dir : str or path-like
         The ``output_dir`` of :func:`run_samples`.
+    loaded : dict, optional
+        ``{chunk file name: Dataset}`` of chunks already read back and checked (by
+        :func:`run_samples` as they were written); the others are read and checked here.
 
     Returns
     -------
@@ -565,11 +635,16 @@ def combine_chunks(output_dir) -> xr.Dataset:
     """
     out = Path(output_dir)
     manifest = _read_manifest(out)
-    missing = [c["file"] for c in manifest["chunks"] if not _chunk_complete(out, c)]
+    loaded = dict(loaded or {})
+    parts, missing = [], []
+    for c in manifest["chunks"]:
+        ds = loaded.get(c["file"])
+        if ds is None:
+            ds = _load_complete_chunk(out, c)
+        (missing.append(c["file"]) if ds is None else parts.append(ds))
     if missing:
         raise FileNotFoundError(f"{out}: {len(missing)} chunk(s) missing or incomplete: "
                                 f"{', '.join(missing[:5])}{' ...' if len(missing) > 5 else ''}")
-    parts = [xr.load_dataset(out / c["file"], engine="netcdf4") for c in manifest["chunks"]]
     ds = _concat(parts, "sample") if len(parts) > 1 else parts[0]
     ds.attrs = {"title": "bridgevbi Monte Carlo study: one summary per simulated event",
                 **{k: manifest[k] for k in ("bridgevbi_version", "git_commit", "git_dirty",

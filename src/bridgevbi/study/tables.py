@@ -62,6 +62,7 @@ from scipy import stats
 
 from bridgevbi.io import write_text_atomic
 from bridgevbi.study.codes import code_comparison_rows
+from bridgevbi.traffic.events import EVENT_TYPES  # the order the tables and figures list them
 
 __all__ = [
     "DEFAULT_SPEED_BANDS_KMH",
@@ -85,8 +86,6 @@ RESPONSES: dict[str, tuple[str, str]] = {
     "bending_moment": ("daf_bending_moment", "peak_static_bending_moment"),
 }
 
-#: Event types of the traffic sampler, in the order the tables and figures list them.
-EVENT_TYPES = ("single", "following", "side_by_side", "staggered", "opposing", "multiple")
 
 #: Default speed-band edges [km/h] (lower edge included): bands 20 km/h wide centred on
 #: 40, 60, ..., 120 km/h, the speeds at which studies (and 002's Table 2) usually report.
@@ -328,7 +327,7 @@ def _usable_keys(frame: pd.DataFrame, by) -> tuple[list[str], list[str]]:
 
 
 def daf_summary(samples: xr.Dataset,
-                by=("bridge", "station", "response", "road_class", "speed_band", "event_type"),
+                by=("bridge", "station", "response", "traffic", "road_class", "speed_band", "event_type"),
                 speed_bands="auto", characteristic_quantile: float = 0.95, confidence: float = 0.95,
                 margins: bool = True, n_bootstrap: int = 1000, seed: int = 0,
                 min_samples: int = 1) -> pd.DataFrame:
@@ -477,7 +476,9 @@ def multiple_presence(samples: xr.Dataset, speed_bands="auto", by=("bridge", "st
         raise ValueError("multiple_presence: the samples have neither event_type nor n_vehicles")
     keys, _ = _usable_keys(frame, by)
     responses = [r for r in RESPONSES if (frame["response"] == r).any()]
-    comparisons = [("multiple", ~single)]
+    # a platoon is a slice of dense traffic, not a multiple-presence event: left out
+    multiple = ~single & (kind != "platoon")
+    comparisons = [("multiple", multiple)]
     comparisons += [(t, kind == t) for t in separate_types if t != "single" and (kind == t).any()]
 
     rows = []

@@ -23,7 +23,8 @@ enters.  Vehicles of other events are not included.
 * ``staggered``: different lanes, same direction, never side by side while both are on the
   deck.
 
-**Event type**: ``single`` (one vehicle); the pair relation when all pairs on the deck
+**Event type**: ``platoon`` for the fixed-size platoons of ``cut_events(method="platoon")``
+(the pair counts are still given); otherwise ``single`` (one vehicle); the pair relation when all pairs on the deck
 together have the same one (e.g. three vehicles following each other in one lane:
 ``following``); otherwise ``multiple``.  The summary also gives the number of pairs of each
 relation (``n_following`` …) and ``governing_relation``, the first present in the order
@@ -44,7 +45,7 @@ from bridgevbi.errors import ScenarioError
 from bridgevbi.traffic.table import COLUMNS, make_table, table_to_vehicles, validate_table
 
 #: Event types, in the order of :func:`event_statistics`.
-EVENT_TYPES = ("single", "following", "side_by_side", "staggered", "opposing", "multiple")
+EVENT_TYPES = ("single", "following", "side_by_side", "staggered", "opposing", "multiple", "platoon")
 RELATIONS = ("side_by_side", "following", "staggered", "opposing")  # governing order
 
 
@@ -93,8 +94,54 @@ def _relation(i, j, t_in, t_out, lane, direction, speed, length) -> str | None:
     return "staggered"
 
 
-def cut_events(table: pd.DataFrame, bridge_length: float, lead_in_length: float = 50.0):
-    """Cut a traffic stream into multiple-presence events.
+def _presence_groups(order, t_in, t_out, vehicles_per_event=None) -> list[list[int]]:
+    """Connected components of the overlap graph of the presence intervals."""
+    groups, current, reach = [], [], -np.inf
+    for k in order:
+        if current and t_in[k] >= reach:
+            groups.append(current)
+            current, reach = [], -np.inf
+        current.append(k)
+        reach = max(reach, t_out[k])
+    if current:
+        groups.append(current)
+    return groups
+
+
+def _platoon_groups(order, t_in, t_out, vehicles_per_event=None) -> list[list[int]]:
+    """Consecutive runs of ``vehicles_per_event`` vehicles in entry order (the last run
+    may be shorter, and is dropped when it is: a platoon sample has a fixed size)."""
+    n = _count(vehicles_per_event, "vehicles_per_event")
+    return [order[i:i + n].tolist() for i in range(0, len(order) - n + 1, n)]
+
+
+def _count(value, key) -> int:
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or value < 1:
+        raise ScenarioError(key, f"expected a positive integer number of vehicles, got {value!r}")
+    return int(value)
+
+
+#: How a stream is cut into events, by name (``cut_events(method=...)``).
+GROUPINGS = {"presence": _presence_groups, "platoon": _platoon_groups}
+
+
+def cut_events(table: pd.DataFrame, bridge_length: float, lead_in_length: float = 50.0,
+               method: str = "presence", vehicles_per_event: int | None = None):
+    """Cut a traffic stream into multiple-presence events (``method="presence"``) or into
+    platoons of a fixed number of consecutive vehicles (``method="platoon"``).
+
+    ``presence`` gives the events of the module docstring: every vehicle of the stream
+    belongs to exactly one event and each event starts and ends with an empty deck, so
+    the simulation of an event is the stream's own response.  It suits free-flowing
+    traffic; in dense (TVDUM *general* or *busy*) traffic the deck is never empty and the
+    whole stream becomes one event.
+
+    ``platoon`` is the sample of Li et al. (2018, TVDUM): each event is a run of
+    ``vehicles_per_event`` vehicles consecutive in deck-entry order (over all lanes),
+    simulated from an empty deck; vehicles of the neighbouring platoons are left out, so
+    the first and last vehicles of a platoon cross a lightly loaded deck.  A platoon long
+    against the deck makes this edge effect small.  A shorter remainder at the end of the
+    stream is dropped.
 
     Parameters
     ----------
@@ -104,6 +151,10 @@ def cut_events(table: pd.DataFrame, bridge_length: float, lead_in_length: float 
         Deck length [m] (deck from x = 0 to x = bridge_length).
     lead_in_length : float
         Approach [m] ahead of the deck entry that each event's first vehicle starts on.
+    method : {"presence", "platoon"}
+        How the stream is grouped into events (:data:`GROUPINGS`).
+    vehicles_per_event : int, optional
+        Platoon size [vehicles]; required by ``platoon``, ignored by ``presence``.
 
     Returns
     -------
@@ -133,16 +184,12 @@ def cut_events(table: pd.DataFrame, bridge_length: float, lead_in_length: float 
     length = vehicle_lengths(table)
     weight = table["gross_weight_kN"].to_numpy(float)
 
+    try:
+        grouping = GROUPINGS[method]
+    except (KeyError, TypeError):
+        raise ScenarioError("method", f"expected one of {sorted(GROUPINGS)}, got {method!r}") from None
     order = np.lexsort((np.arange(len(table)), t_in))
-    groups, current, reach = [], [], -np.inf
-    for k in order:
-        if current and t_in[k] >= reach:
-            groups.append(current)
-            current, reach = [], -np.inf
-        current.append(k)
-        reach = max(reach, t_out[k])
-    if current:
-        groups.append(current)
+    groups = grouping(order, t_in, t_out, vehicles_per_event)
 
     rows, event_ids, t0s, summary = [], [], [], []
     for eid, members in enumerate(groups):
@@ -158,7 +205,10 @@ def cut_events(table: pd.DataFrame, bridge_length: float, lead_in_length: float 
                     counts[rel] += 1
             active.append(k)
         present = [r for r in RELATIONS if counts[r]]
-        etype = "single" if m.size == 1 else (present[0] if len(present) == 1 else "multiple")
+        if method == "platoon":
+            etype = "platoon"
+        else:
+            etype = "single" if m.size == 1 else (present[0] if len(present) == 1 else "multiple")
         summary.append({
             "event_id": eid, "event_type": etype, "n_vehicles": int(m.size),
             "max_on_deck": _max_on_deck(t_in[m], t_out[m]),
