@@ -1,7 +1,8 @@
 # bridgevbi Monte Carlo DAF study.  One .smk per stage under workflow/rules/, helpers in
 # common.smk, config validated against workflow/schemas/config.schema.yaml.
 #
-#   traffic -> modal -> events -> design -> solve (dask) -> samples.nc -> tables, figures
+#   traffic -> modal -> roughness -> events -> design -> solve (dask) -> samples.nc
+#   -> tables, figures
 #   (`snakemake --cores 2 --report report.html` afterwards collects figures and tables)
 
 configfile: "config/config.yaml"
@@ -10,6 +11,7 @@ configfile: "config/config.yaml"
 include: "workflow/rules/common.smk"
 include: "workflow/rules/traffic.smk"
 include: "workflow/rules/modal.smk"
+include: "workflow/rules/roughness.smk"
 include: "workflow/rules/events.smk"
 include: "workflow/rules/design.smk"
 include: "workflow/rules/solve.smk"

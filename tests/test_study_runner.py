@@ -125,6 +125,15 @@ def test_identical_for_any_chunk_size_and_number_of_workers(reference, tmp_path)
     np.testing.assert_array_equal(kept.time.values, ev.time.values)
 
 
+def test_returned_samples_are_those_of_the_chunk_files(reference):
+    """run_samples combines the chunks in memory as the workers return them; reading the
+    chunk files back gives the identical Dataset (values, dtypes, attrs)."""
+    path, ds = reference
+    from_files = combine_chunks(path / "chunks")
+    xr.testing.assert_identical(ds.drop_attrs(deep=False), from_files.drop_attrs(deep=False))
+    assert {k: ds.attrs[k] for k in from_files.attrs} == from_files.attrs
+
+
 def test_resume_recomputes_only_the_missing_chunk(reference, tmp_path, monkeypatch):
     _, ds = reference
     out = tmp_path / "chunks"

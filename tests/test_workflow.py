@@ -44,8 +44,12 @@ def tiny_study():
 def test_samples_contents(tiny_study):
     s = xr.open_dataset(tiny_study / "samples.nc")
     events = pd_read(tiny_study / "events" / "span15" / "light_summary.csv")
-    n_events = min(5, len(events))
+    n_light = min(5, len(events))
+    n_events = n_light + 2                                  # 13 dense vehicles: 2 platoons of 6
     assert s.sizes["sample"] == n_events * 2                 # events x road classes
+    dense = s.traffic.values == "dense"
+    assert set(s.event_type.values[dense]) == {"platoon"} and dense.sum() == 4
+    assert (s.n_vehicles.values[dense] == 6).all()
     assert list(s.station.values) == [7.5]                  # midspan by default
     assert set(s.road_class.values) == {"A", "C"}
     assert set(s.bridge.values) == {"span15"}
@@ -60,6 +64,31 @@ def test_samples_contents(tiny_study):
     assert "study_config" in s.attrs and "bridgevbi_version" in s.attrs or "version" in str(s.attrs)
     h = xr.open_dataset(tiny_study / "histories.nc")
     assert h.sizes["sample"] == 2
+
+
+def test_roughness_stage_and_seeds(tiny_study):
+    """One realization per event and class on the bridge's road (approaches of 20 m and
+    30 m beyond), two independent lanes; every sample names its realization and seed,
+    and the two road classes of one event share the realization index."""
+    s = xr.load_dataset(tiny_study / "samples.nc")
+    r = xr.load_dataset(tiny_study / "roughness" / "span15.nc")
+    n_events = s.sizes["sample"] // 2
+    assert dict(r.elevation.sizes) == {"road_class": 2, "realization": n_events, "lane": 2,
+                                       "x": r.sizes["x"]}
+    assert r.x.values[0] <= -50.0 and r.x.values[-1] >= 65.0
+    assert "roughness_realization" in s.attrs["seed_rule"] or "roughness file" in s.attrs["seed_rule"]
+    rank = {"A": 0, "C": 2}
+    for i in range(s.sizes["sample"]):
+        real = int(s.roughness_realization.values[i])
+        cls = str(s.road_class.values[i])
+        assert str(s.roughness_seed_spawn_key.values[i]) == f"2,0,{rank[cls]},{real}"
+        assert str(r.seed_spawn_key.sel(road_class=cls, realization=real).values) == f"2,0,{rank[cls]},{real}"
+    # design order: per stream, class A events then class C events, realization = event index
+    for cls in ("A", "C"):
+        sel = s.road_class.values == cls
+        assert list(s.roughness_realization.values[sel]) == list(range(n_events))
+    seeds = {t: set(s.traffic_seed.values[s.traffic.values == t]) for t in ("light", "dense")}
+    assert all(len(v) == 1 for v in seeds.values()) and seeds["light"] != seeds["dense"]
     log = (tiny_study / "logs" / "solve.log").read_text()
     assert "samples/s" in log
     timing = (tiny_study / "tables" / "solve_timing.md").read_text()

@@ -15,7 +15,7 @@ import numpy as np
 import xarray as xr
 
 
-def _netcdf_safe(ds: xr.Dataset) -> xr.Dataset:
+def netcdf_safe(ds: xr.Dataset) -> xr.Dataset:
     """Object (string) arrays as unicode, which NetCDF4 stores, without a stale width.
 
     A string variable read from one file and concatenated with others keeps the first
@@ -49,10 +49,10 @@ def _to_netcdf(ds: xr.Dataset, path) -> None:
     try:
         import dask
     except ImportError:      # dask is optional: without it xarray uses a local lock anyway
-        _netcdf_safe(ds).to_netcdf(path, engine="netcdf4")
+        netcdf_safe(ds).to_netcdf(path, engine="netcdf4")
         return
     with dask.config.set(scheduler="synchronous"):
-        _netcdf_safe(ds).to_netcdf(path, engine="netcdf4")
+        netcdf_safe(ds).to_netcdf(path, engine="netcdf4")
 
 
 def write_atomic(path, write, suffix: str = ".tmp") -> Path:

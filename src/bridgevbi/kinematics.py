@@ -140,10 +140,47 @@ def activity(front_position, direction, vehicle_length, enter, leave):
 
 
 def exit_time(kinematics, vehicle_length, bridge_start, bridge_end, horizon=7200.0, step=0.05):
-    """Earliest time [s] from which every vehicle's rear axle has left the deck, or None.
+    """Earliest time [s] from which every vehicle's rear axle has left the deck, or None
+    (some vehicle still on or before the deck after ``horizon`` [s]).
 
-    Found on a grid of ``step`` and refined by bisection to 1e-9 s.
+    The latest of the vehicles' own exit times: in closed form for constant speed or
+    acceleration, on a grid of ``step`` refined by bisection to 1e-9 s for a trajectory.
     """
+    times = []
+    for kin, length in zip(kinematics, vehicle_length):
+        if kin.trajectory_time is None:
+            t = _uniform_motion_exit(kin, float(length), bridge_start, bridge_end)
+        else:
+            t = _searched_exit([kin], [length], bridge_start, bridge_end, horizon, step)
+        if t is None or t > horizon:
+            return None
+        times.append(t)
+    return float(max(times)) if times else 0.0
+
+
+def _uniform_motion_exit(kin, length, bridge_start, bridge_end):
+    """Time [s] at which the rear axle passes the exit end: travelled distance
+    s(t) = v t + a t²/2 (held once a braking vehicle stops) equal to the distance D from
+    the rear axle at t = 0 to the exit end; 0 if it is already past it, None if a braking
+    vehicle stops before."""
+    if kin.direction > 0:
+        distance = bridge_end + length - kin.position
+    else:
+        distance = kin.position + length - bridge_start
+    if distance < 0:
+        return 0.0
+    v, a = kin.speed, kin.acceleration
+    if a == 0.0:
+        return distance / v if v > 0 else None
+    if a > 0:
+        return (-v + np.sqrt(v * v + 2.0 * a * distance)) / a
+    reach = v * v / (-2.0 * a)                 # distance to standstill
+    if reach <= distance:
+        return None
+    return (v - np.sqrt(v * v + 2.0 * a * distance)) / -a
+
+
+def _searched_exit(kinematics, vehicle_length, bridge_start, bridge_end, horizon, step):
     def gone(t):
         t = np.atleast_1d(np.asarray(t, float))
         out = np.ones(t.size, dtype=bool)

@@ -50,6 +50,12 @@ sum of three parts, evaluated on a uniform grid of spacing :math:`\Delta x`:
    used (a cosine at the Nyquist frequency cannot carry a random phase on the grid), so
    the band's upper limit may be at most the Nyquist frequency :math:`1/(2\Delta x)`.
 
+   A realization can also be **stored**: a NetCDF realizations file (the road roughness
+   stage of a study writes one per bridge, :mod:`bridgevbi.study.roughness`) holds
+   ``elevation (road_class, realization, lane, x)`` [m]; the roughness mapping
+   ``{file, class, realization}`` picks one, and the road takes the file's own grid over
+   the event's extent, without interpolation.
+
 2. **Deterministic features** :math:`f_j` (expansion joints, approach slabs, bumps,
    measured profiles), each a mapping with a ``kind``:
 
@@ -117,6 +123,8 @@ __all__ = [
     "generate_roughness",
     "feature_elevation",
     "build_road_profile",
+    "StoredRoughness",
+    "read_realizations",
 ]
 
 #: ISO 8608 road classes: geometric-mean displacement PSD :math:`G_d(n_0)` [m^3].
@@ -143,6 +151,8 @@ _MAX_FFT_SIZE = 2**24
 
 _ROAD_KEYS = ("roughness", "lanes_correlated", "features", "tyre_patch_length", "grid_spacing")
 _ROUGHNESS_KEYS = ("class", "seed", "band", "waviness", "gd_n0")
+# a stored realization (road roughness stage of a study): file, its class and index
+_STORED_ROUGHNESS_KEYS = ("file", "class", "realization")
 _FEATURE_FIELDS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
     # kind: (required fields, optional fields) besides "kind" and "lanes"
     "ramp": (("start", "end", "height"), ()),
@@ -781,7 +791,8 @@ class RoadProfile:
 
 
 def _parse_roughness(spec, key: str):
-    """Return None (no roughness) or (gd_n0, band, waviness, seed)."""
+    """Return None (no roughness), (gd_n0, band, waviness, seed) or, for a mapping with
+    ``file``, the :class:`StoredRoughness` it names."""
     if spec is None or (isinstance(spec, str) and spec.strip().lower() == "none"):
         return None
     if isinstance(spec, str):
@@ -792,6 +803,8 @@ def _parse_roughness(spec, key: str):
             )
         return ISO8608_CLASSES[spec.strip().upper()], DEFAULT_BAND, 2.0, None
     spec = _mapping(spec, key, "'none', an ISO 8608 class letter A to H or a mapping")
+    if "file" in spec:
+        return _parse_stored_roughness(spec, key)
     _check_keys(spec, _ROUGHNESS_KEYS, key)
     if ("class" in spec) == ("gd_n0" in spec):
         raise ScenarioError(f"{key}.class", "expected exactly one of 'class' (A to H) or "
@@ -806,6 +819,109 @@ def _parse_roughness(spec, key: str):
     return gd, band, w, seed
 
 
+@dataclass(frozen=True)
+class StoredRoughness:
+    """A roughness realization read from a realizations file (see
+    :func:`read_realizations`): its class and index, and the file's grid and values."""
+
+    path: str
+    road_class: str
+    realization: int
+    x: np.ndarray          # [m], uniform
+    elevation: np.ndarray  # (n_lanes, n_points) [m]
+
+
+#: Variables and coordinates of a roughness realizations file.
+REALIZATIONS_LAYOUT = ("elevation (road_class, realization, lane, x) [m]; coordinates road_class "
+                       "(ISO 8608 letters), realization (0, 1, ...), lane (0, 1, ...), x [m] uniform")
+
+
+@lru_cache(maxsize=8)
+def _read_realizations_cached(path: str, mtime_ns: int, size: int):
+    # mtime and size in the key: a rewritten file is read again; every sample of a study
+    # on one bridge reads the same file, so each worker reads it once
+    import xarray as xr
+
+    key = "file"  # replaced by the caller's key when re-raised
+    try:
+        with xr.open_dataset(path) as ds:
+            elevation = ds["elevation"].transpose("road_class", "realization", "lane", "x").values
+            classes = [str(c) for c in ds["road_class"].values]
+            x = ds["x"].values.astype(float)
+    except (OSError, ValueError, KeyError) as exc:
+        raise ScenarioError(key, f"cannot read {path} as a roughness realizations file "
+                                 f"({REALIZATIONS_LAYOUT}): {exc}") from None
+    if x.size < 2 or not np.all(np.isfinite(x)) or not np.allclose(np.diff(x), x[1] - x[0],
+                                                                     rtol=1e-9, atol=1e-12):
+        raise ScenarioError(key, f"{path}: x must be a uniform ascending grid [m]")
+    if not np.all(np.isfinite(elevation)):
+        raise ScenarioError(key, f"{path}: elevation has non-finite values")
+    elevation.setflags(write=False)
+    x.setflags(write=False)
+    return classes, x, elevation
+
+
+def read_realizations(path) -> tuple[list[str], np.ndarray, np.ndarray]:
+    """Read a roughness realizations file (cached per process).
+
+    Returns
+    -------
+    road_class : list of str
+    x : numpy.ndarray
+        Uniform grid [m].
+    elevation : numpy.ndarray
+        Shape (n_classes, n_realizations, n_lanes, n_points) [m], positive upward.
+    """
+    p = Path(os.fspath(path))
+    st = p.stat()
+    return _read_realizations_cached(str(p.resolve()), st.st_mtime_ns, st.st_size)
+
+
+def _parse_stored_roughness(spec: Mapping, key: str) -> StoredRoughness:
+    _check_keys(spec, _STORED_ROUGHNESS_KEYS, key)
+    for field in ("class", "realization"):
+        if field not in spec:
+            raise ScenarioError(f"{key}.{field}", f"a stored realization needs 'file', 'class' "
+                                                  f"and 'realization'; '{field}' is missing")
+    path = spec["file"]
+    if not isinstance(path, (str, os.PathLike)):
+        raise ScenarioError(f"{key}.file", f"expected a path, got {_describe(path)}")
+    if not Path(os.fspath(path)).is_file():
+        raise ScenarioError(f"{key}.file", f"no such realizations file: {os.fspath(path)}")
+    try:
+        classes, x, elevation = read_realizations(path)
+    except ScenarioError as exc:
+        raise ScenarioError(f"{key}.file", exc.message) from None
+    cls = spec["class"]
+    if not isinstance(cls, str) or cls.strip().upper() not in classes:
+        raise ScenarioError(f"{key}.class", f"expected one of the file's classes {classes}, got {cls!r}")
+    r = spec["realization"]
+    n = elevation.shape[1]
+    if isinstance(r, (bool, np.bool_)) or not isinstance(r, (int, np.integer)) or not 0 <= r < n:
+        raise ScenarioError(f"{key}.realization", f"expected an integer in [0, {n - 1}], got {r!r}")
+    c = classes.index(cls.strip().upper())
+    return StoredRoughness(os.fspath(path), classes[c], int(r), x, elevation[c, int(r)])
+
+
+def _stored_grid(stored: StoredRoughness, a: float, b: float, dx_given, key: str):
+    """The part of the realization's own grid that covers [a, b] (no interpolation, so
+    the realization keeps its spectrum up to the Nyquist frequency)."""
+    x = stored.x
+    dx = float(x[1] - x[0])
+    if dx_given is not None and not math.isclose(float(dx_given), dx, rel_tol=1e-9):
+        raise ScenarioError(f"{key}.grid_spacing", f"the realizations file {stored.path} has a "
+                                                   f"{dx:g} m grid; give that spacing or none, got {dx_given!r}")
+    tol = 1e-9 * max(1.0, abs(a), abs(b))
+    if a < x[0] - tol or b > x[-1] + tol:
+        raise ScenarioError(f"{key}.roughness.file",
+                            f"{stored.path} covers x = [{x[0]:g}, {x[-1]:g}] m but this event needs "
+                            f"[{a:g}, {b:g}] m (approach and longest vehicle); write the "
+                            "realizations over a longer road")
+    i0 = max(int(np.searchsorted(x, a + tol, side="right")) - 1, 0)
+    i1 = min(int(np.searchsorted(x, b - tol, side="left")), x.size - 1)
+    return slice(i0, i1 + 1), dx
+
+
 def build_road_profile(road: dict | None, n_lanes: int, x_start: float, x_end: float,
                        rng: np.random.Generator, base_dir=None, key: str = "road"
                        ) -> RoadProfile:
@@ -815,7 +931,9 @@ def build_road_profile(road: dict | None, n_lanes: int, x_start: float, x_end: f
     ----------
     road : mapping or None
         ``roughness`` (``"none"``, a class letter, or a mapping with ``class`` or
-        ``gd_n0`` [m^3] and optional ``seed``, ``band`` [cycles/m], ``waviness``),
+        ``gd_n0`` [m^3] and optional ``seed``, ``band`` [cycles/m], ``waviness``; or a
+        stored realization ``{file, class, realization}`` of a realizations file, whose
+        grid the road then uses),
         ``lanes_correlated`` (bool, default false), ``features`` (list of feature
         mappings), ``tyre_patch_length`` [m] (0 or absent: no smoothing) and
         ``grid_spacing`` [m] (default 0.05).  None gives a perfectly smooth road.
@@ -851,9 +969,18 @@ def build_road_profile(road: dict | None, n_lanes: int, x_start: float, x_end: f
     n_lanes = int(n_lanes)
     a, b = _span(x_start, x_end)
     spacing = road.get("grid_spacing")
-    dx = _number(DEFAULT_GRID_SPACING if spacing is None else spacing,
-                 f"{key}.grid_spacing", "m", positive=True)
-    x = _grid(a, b, dx)
+    rkey = f"{key}.roughness"
+    params = _parse_roughness(road.get("roughness"), rkey)
+    stored = params if isinstance(params, StoredRoughness) else None
+    if stored is not None:
+        if spacing is not None:
+            _number(spacing, f"{key}.grid_spacing", "m", positive=True)
+        part, dx = _stored_grid(stored, a, b, spacing, key)
+        x = np.array(stored.x[part])
+    else:
+        dx = _number(DEFAULT_GRID_SPACING if spacing is None else spacing,
+                     f"{key}.grid_spacing", "m", positive=True)
+        x = _grid(a, b, dx)
     if x.size > _MAX_FFT_SIZE:
         raise ScenarioError(f"{key}.grid_spacing", f"expected a spacing giving at most "
                                                    f"{_MAX_FFT_SIZE} points, got {spacing!r}")
@@ -866,9 +993,14 @@ def build_road_profile(road: dict | None, n_lanes: int, x_start: float, x_end: f
         raise ScenarioError(f"{key}.lanes_correlated",
                             f"expected true or false, got {_describe(correlated)}")
 
-    rkey = f"{key}.roughness"
-    params = _parse_roughness(road.get("roughness"), rkey)
-    if params is not None:
+    if stored is not None:
+        lanes = stored.elevation.shape[0]
+        if not correlated and lanes < n_lanes:
+            raise ScenarioError(f"{rkey}.file", f"{stored.path} has {lanes} lane(s); this event "
+                                                f"uses {n_lanes}")
+        for lane in range(n_lanes):
+            elevation[lane] = stored.elevation[0 if correlated else lane, part]
+    elif params is not None:
         gd, band, w, seed = params
         # Only now is the grid known, so the band's Nyquist limit can be checked.
         _roughness_parameters(None, gd, band, w, dx, rkey, f"{key}.grid_spacing")

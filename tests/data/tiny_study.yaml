@@ -15,6 +15,12 @@ traffic:
       lanes: [{lane: 0, direction: 1}, {lane: 1, direction: -1}]
       spacing: {distribution: gamma, shape: 2.0, mean: 120.0}
       speed: {distribution: uniform, min: 12.0, max: 25.0}
+  - name: dense                     # TVDUM busy gaps: never an empty deck, so platoons
+    sampler:
+      operation: busy
+      n_vehicles: 13
+      speed: {distribution: fixed, value: 15.0}
+    events: {method: platoon, vehicles_per_event: 6}
 road_classes: [A, C]
 events_per_bridge: 5
 lead_in_length: 20.0

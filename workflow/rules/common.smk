@@ -46,3 +46,7 @@ def all_summaries(wildcards=None):
 
 def all_modal(wildcards=None):
     return [f"{RESULTS}/modal/{b}.nc" for b in BRIDGES]
+
+
+def all_roughness(wildcards=None):
+    return [f"{RESULTS}/roughness/{b}.nc" for b in BRIDGES]

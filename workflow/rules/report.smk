@@ -23,6 +23,7 @@ rule figures:
     input:
         samples=f"{RESULTS}/samples.nc",
         histories=f"{RESULTS}/histories.nc",
+        roughness=all_roughness(),
     output:
         **{name: report(f"{RESULTS}/figures/{name}.png", caption=f"../report/{name}.rst",
                         category="Figures") for name in FIGURES},

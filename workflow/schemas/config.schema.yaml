@@ -73,6 +73,16 @@ properties:
     minItems: 1
     default: [A, B, C]
     description: ISO 8608 road classes; every event is simulated once per class.
+  roughness_realizations:
+    type: [integer, "null"]
+    minimum: 1
+    default: null
+    description: >-
+      Road roughness realizations per road class and bridge, written by the roughness stage
+      to results/<study>/roughness/<bridge>.nc; event k of a bridge crosses realization
+      k mod roughness_realizations. null (default) gives one per event of the bridge, so that every
+      sample has its own surface and the samples are independent; fewer make samples share
+      surfaces and the confidence intervals too narrow.
   events_per_bridge:
     type: integer
     minimum: 1

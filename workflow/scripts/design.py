@@ -11,5 +11,6 @@ design_stage(json.loads(snakemake.params.config),  # noqa: F821
              dict(zip(pairs, snakemake.input.events)),  # noqa: F821
              dict(zip(pairs, snakemake.input.summaries)),  # noqa: F821
              dict(zip(snakemake.params.bridges, snakemake.input.modal)),  # noqa: F821
-             snakemake.output[0])  # noqa: F821
+             snakemake.output[0],  # noqa: F821
+             roughness=dict(zip(snakemake.params.bridges, snakemake.input.roughness)))  # noqa: F821
 logging.info("wrote %s", snakemake.output[0])  # noqa: F821

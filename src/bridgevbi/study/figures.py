@@ -10,6 +10,8 @@
 * :func:`plot_convergence` — running mean and confidence interval of the DAF against the
   number of samples: does the study have enough samples?
 * :func:`plot_solve_time` — histogram of the wall time per sample.
+* :func:`plot_roughness_psd` — spectra of the stored road roughness realizations against
+  the ISO 8608 classes they were drawn from.
 
 Every function works on the ``samples`` Dataset of a study (or, for the time history, on
 a histories Dataset), builds its figure with the object-oriented matplotlib API on the Agg
@@ -48,6 +50,7 @@ __all__ = [
     "plot_daf_by_road_class",
     "plot_daf_vs_speed",
     "plot_daf_vs_weight",
+    "plot_roughness_psd",
     "plot_solve_time",
     "plot_time_history",
     "representative_samples",
@@ -539,4 +542,64 @@ def plot_solve_time(samples: xr.Dataset, bins: int = 30, path=None) -> Figure:
     n = max(v.size for v in data.values())
     caption = (f"Wall time per sample of {n} samples ({'; '.join(parts)}). The difference between the "
                f"two is the event set-up and response recovery outside the solver kernel.")
+    return _finish(fig, caption, path)
+
+
+def plot_roughness_psd(realizations: dict, path=None) -> Figure:
+    """Mean periodogram of each bridge's stored roughness realizations against ISO 8608.
+
+    Parameters
+    ----------
+    realizations : dict
+        ``{bridge: Dataset}`` of realization files (:mod:`bridgevbi.study.roughness`).
+    path : str or path-like, optional
+        Save the figure there.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One panel per bridge: per class, the periodogram averaged over realizations and
+        lanes (:func:`bridgevbi.study.roughness.periodogram`, log-binned), the class's
+        geometric-mean PSD :math:`G_d(n_0)(n/n_0)^{-2}` and the class limits (factor 2).
+    """
+    from bridgevbi.study.roughness import class_psd, periodogram
+
+    if not realizations:
+        raise ValueError("realizations: expected at least one bridge")
+    fig, axes = _figure(len(realizations), width=5.0)
+    parts = []
+    for ax, (bridge, ds) in zip(axes, realizations.items()):
+        x = ds["x"].values
+        dx = float(x[1] - x[0])
+        classes = [str(c) for c in ds["road_class"].values]
+        for letter, color in zip(classes, _colors(len(classes))):
+            e = ds["elevation"].sel(road_class=letter).values
+            n, g = periodogram(e, dx)
+            edges = np.geomspace(max(n[0], 0.01), min(n[-1], 10.0), 40)
+            idx = np.digitize(n, edges)
+            centres, means = [], []
+            for k in range(1, edges.size):
+                sel = idx == k
+                if sel.any():
+                    centres.append(float(np.exp(np.mean(np.log(n[sel])))))
+                    means.append(float(np.mean(g[sel])))
+            ax.loglog(centres, means, "o", ms=3, color=color,
+                      label=f"class {letter}: {e.shape[0]} x {e.shape[1]} profiles")
+            ref = class_psd(letter, edges)
+            ax.loglog(edges, ref, "-", color=color, lw=1.2)
+            ax.fill_between(edges, ref / 2, ref * 2, color=color, alpha=0.12, lw=0)
+            within = np.mean((np.asarray(means) >= class_psd(letter, np.asarray(centres)) / 2)
+                             & (np.asarray(means) <= class_psd(letter, np.asarray(centres)) * 2))
+            parts.append(f"{bridge} class {letter}: {100 * within:.0f} % of the bins within the class limits")
+        ax.set_xlabel("Spatial frequency n [cycles/m]")
+        ax.set_ylabel("Displacement PSD G_d(n) [m^3]")
+        ax.set_title(f"{bridge}: {x[-1] - x[0]:.0f} m of road, dx = {dx:g} m", fontsize="medium")
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize="small")
+    caption = ("Road roughness realizations of the study: the periodogram (Hann window) averaged over "
+               "realizations and lanes, in logarithmic bins (dots), against the ISO 8608 class "
+               "mean G_d(n_0)(n/n_0)^-2 (line) and the class limits, a factor 2 either side (band). "
+               "The lowest bins, at wavelengths comparable to the road length and near the band's lower "
+               "limit (0.01 cycles/m), fall below the line: the window and the finite length smear the "
+               "band edge. " + "; ".join(parts) + ".")
     return _finish(fig, caption, path)

@@ -1,23 +1,28 @@
 """The stages of a Monte Carlo DAF study, one function each (the Snakemake scripts call them).
 
-traffic  →  modal  →  events  →  design  →  solve  →  tables, figures
+traffic  →  modal  →  roughness  →  events  →  design  →  solve  →  tables, figures
 
 * :func:`traffic_stage`: one traffic stream per ``traffic`` entry of the study config
   (Monte Carlo sampler), its seed derived from the study seed;
 * :func:`modal_stage`: the modal dataset of each bridge (built-in beam or the user's modal
   file, validated), written as NetCDF; every solve reads it back, so imported and built-in
   bridges go through the same path;
-* :func:`events_stage`: multiple-presence events cut from each stream for each bridge;
+* :func:`roughness_stage`: the road roughness realizations of each bridge, every road class,
+  written as NetCDF (:mod:`bridgevbi.study.roughness`);
+* :func:`events_stage`: multiple-presence events or platoons cut from each stream for each
+  bridge;
 * :func:`design_stage`: the sample design, events × road classes, one scenario per sample
   with its metadata;
 * :func:`solve_stage`: the per-sample coupled solves fanned out by
   :func:`bridgevbi.study.runner.run_samples`, aggregated into ``samples.nc``;
 * :func:`tables_stage`, :func:`figures_stage`: tables (CSV, Markdown) and figures (PNG).
 
-Seeds: ``SeedSequence(study seed).spawn(2)`` gives one root for the traffic streams and one
-for the solves (road roughness of each sample), so the two never share random numbers;
-sample i's roughness comes from the i-th child of the solve root whatever the number of
-workers or chunks.
+Seeds: the study seed's spawn keys (0, ...) seed the traffic streams, (1, ...) the solves
+and (2, b, c, r) the roughness realization r of class c on bridge b, so no two share
+random numbers; with the roughness stage every sample's surface is one of those
+realizations (``roughness_realization`` and ``roughness_seed_spawn_key`` in
+``samples.nc``), without it sample i's roughness comes from the i-th child of the solve
+root; either way the results do not depend on the number of workers or chunks.
 """
 
 from __future__ import annotations
@@ -71,6 +76,47 @@ def modal_stage(bridge: dict, output, base_dir=".") -> Path:
     return write_netcdf_atomic(ds, output)
 
 
+def roughness_stage(config: dict, bridge_name: str, modal_path, output, summaries=()) -> Path:
+    """Write the road roughness realizations of one bridge (:mod:`bridgevbi.study.roughness`).
+
+    ``config["roughness_realizations"]`` per class (default: as many as the bridge has
+    events in the design, at most ``events_per_bridge`` from each stream of
+    ``summaries``, the event summary files of its streams, so that every sample has its
+    own surface), one profile per lane of the study's traffic, over the deck, the
+    approaches (``lead_in_length``) and a margin.
+    """
+    import xarray as xr
+
+    from bridgevbi.study.roughness import realizations, road_extent
+
+    names = [b["name"] for b in config["bridges"]]
+    if bridge_name not in names:
+        raise ScenarioError("bridges", f"no bridge named {bridge_name!r}")
+    n = config.get("roughness_realizations")
+    if n is None:
+        from bridgevbi.traffic.table import read_frame
+
+        per = int(config["events_per_bridge"])
+        n = max(1, sum(min(per, len(read_frame(p))) for p in summaries)) if summaries else \
+            per * len(config["traffic"])
+    with xr.open_dataset(modal_path) as ds:
+        x = ds["x"].values
+    ds = realizations(config["seed"], names.index(bridge_name), config["road_classes"], int(n),
+                      study_lanes(config), *road_extent(x[0], x[-1], config["lead_in_length"]))
+    ds.attrs["bridge_name"] = bridge_name
+    return write_netcdf_atomic(ds, output)
+
+
+def study_lanes(config: dict) -> int:
+    """Number of lanes of the study's traffic: one more than the highest lane index of
+    any stream (lane 0 for a stream without ``lanes``)."""
+    highest = 0
+    for traffic in config["traffic"]:
+        for lane in (traffic.get("sampler") or {}).get("lanes") or [{"lane": 0}]:
+            highest = max(highest, int(lane.get("lane", 0)))
+    return highest + 1
+
+
 def deck_length(modal_path) -> float:
     """Deck length [m] of a modal dataset (first to last station)."""
     import xarray as xr
@@ -108,9 +154,15 @@ def events_stage(traffic_path, modal_path, output, summary_output, lead_in_lengt
     return write_frame(vehicles, output)
 
 
-def design_stage(config: dict, events: dict, summaries: dict, modal: dict, output) -> Path:
+def design_stage(config: dict, events: dict, summaries: dict, modal: dict, output,
+                 roughness: dict | None = None) -> Path:
     """The sample design: for each bridge, its events (at most ``events_per_bridge`` per
     traffic stream, in stream order) × the study's road classes.
+
+    With ``roughness`` (the realization files of :func:`roughness_stage`), event ``k`` of
+    a bridge (counted over its streams in order) crosses realization
+    ``k mod n_realizations`` of each class; without, each sample's roughness is generated
+    in the solve from the sample's spawned seed.
 
     Parameters
     ----------
@@ -120,6 +172,8 @@ def design_stage(config: dict, events: dict, summaries: dict, modal: dict, outpu
         ``{(bridge, traffic): path}`` of the events tables and their summaries.
     modal : dict
         ``{bridge: path}`` of the modal datasets.
+    roughness : dict, optional
+        ``{bridge: path}`` of the roughness realization files.
     output : path
         JSON file: ``{"scenarios": [...], "metadata": [...], "keep_histories": [...],
         "input_files": [...]}``.
@@ -127,17 +181,32 @@ def design_stage(config: dict, events: dict, summaries: dict, modal: dict, outpu
     from bridgevbi.traffic.events import events_to_scenarios
     from bridgevbi.traffic.table import read_frame
 
+    import xarray as xr
+
+    from bridgevbi.study.roughness import realization_spawn_key
+
     scenarios, metadata, keep = [], [], []
     per = int(config["events_per_bridge"])
     classes = list(config["road_classes"])
-    for bridge in config["bridges"]:
+    n_streams = len(config["traffic"])
+    for b, bridge in enumerate(config["bridges"]):
         name = bridge["name"]
+        surfaces = None
+        if roughness is not None:
+            surfaces = str(Path(roughness[name]).resolve())
+            with xr.open_dataset(surfaces) as rds:
+                n_real = rds.sizes["realization"]
+                file_classes = [str(c) for c in rds["road_class"].values]
+            missing = [c for c in classes if c not in file_classes]
+            if missing:
+                raise ScenarioError("road_classes", f"{surfaces} has no realizations of class(es) {missing}")
+        event_offset = 0
         bridge_section = {"modal_file": str(Path(modal[name]).resolve())}
         for key in ("modes", "damping_ratio"):
             if key in bridge:
                 bridge_section[key] = bridge[key]
         first_of_bridge = len(scenarios)
-        for traffic in config["traffic"]:
+        for t, traffic in enumerate(config["traffic"]):
             tname = traffic["name"]
             vehicles = read_frame(events[(name, tname)])
             summary = read_frame(summaries[(name, tname)]).set_index("event_id")
@@ -148,25 +217,37 @@ def design_stage(config: dict, events: dict, summaries: dict, modal: dict, outpu
                 output_section["stations"] = list(bridge["stations"])
             for road_class in classes:
                 road = {"roughness": road_class, "approach_length": float(config["lead_in_length"])}
-                for sc, eid in zip(events_to_scenarios(chosen, bridge_section, road,
-                                                       dict(config["solver"]), output_section),
-                                   ids):
+                for k, (sc, eid) in enumerate(zip(events_to_scenarios(chosen, bridge_section, road,
+                                                                      dict(config["solver"]), output_section),
+                                                  ids)):
                     rows = chosen[chosen["event_id"] == eid]
+                    realization, spawn_key = -1, ""
+                    if surfaces is not None:
+                        realization = (event_offset + k) % n_real
+                        sc["road"]["roughness"] = {"file": surfaces, "class": road_class,
+                                                   "realization": realization}
+                        spawn_key = ",".join(str(v) for v in realization_spawn_key(
+                            b, road_class, realization))
                     scenarios.append(sc)
                     metadata.append({
                         "bridge": name, "traffic": tname, "event_id": int(eid),
                         "event_type": str(summary.loc[eid, "event_type"]),
                         "road_class": road_class,
                         "speed_kmh": float(3.6 * rows["speed_mps"].mean()),
+                        "traffic_seed": traffic_seed(config["seed"], t, n_streams),
+                        "roughness_realization": int(realization),
+                        "roughness_seed_spawn_key": spawn_key,
                     })
+            event_offset += len(ids)
         n_bridge = len(scenarios) - first_of_bridge
         k = min(int(config["keep_histories"]), n_bridge)
         # spread over the bridge's samples (streams and road classes), not the first k
         keep.extend(sorted({first_of_bridge + int(i) for i in np.linspace(0, n_bridge - 1, k)}) if k else [])
     if not scenarios:
         raise ScenarioError("events_per_bridge", "the design has no samples")
+    inputs = list(modal.values()) + list((roughness or {}).values())
     payload = {"scenarios": scenarios, "metadata": metadata, "keep_histories": keep,
-               "input_files": sorted({str(Path(p).resolve()) for p in modal.values()})}
+               "input_files": sorted({str(Path(p).resolve()) for p in inputs})}
     return _write_json_atomic(payload, output)
 
 
@@ -211,6 +292,13 @@ def solve_stage(design_path, samples_output, histories_output, chunk_dir, study_
                           n_workers=n_workers, scheduler_address=scheduler_address,
                           metadata=design["metadata"], keep_histories=design["keep_histories"],
                           log=log, seed=_roots(study_seed)[1], input_files=design["input_files"])
+    if any("file" in (sc.get("road", {}).get("roughness") or {}) for sc in design["scenarios"]
+           if isinstance(sc.get("road", {}).get("roughness"), dict)):
+        samples.attrs["seed_rule"] = (
+            "road roughness of sample i: realization roughness_realization[i] of its road_class in "
+            "the bridge's roughness file (results/<study>/roughness/<bridge>.nc), generated with "
+            "numpy.random.default_rng(SeedSequence(study_seed, spawn_key=roughness_seed_spawn_key[i])) "
+            "by bridgevbi.study.roughness; traffic stream seeds in traffic_seed")
     if config is not None:
         samples.attrs["study_config"] = json.dumps(config, default=str)
     write_netcdf_atomic(samples, samples_output)
@@ -233,7 +321,8 @@ def fundamental_frequencies(modal: dict) -> dict:
 
 
 TABLES = ("daf_summary", "multiple_presence", "code_comparison")
-FIGURES = ("daf_by_road_class", "daf_vs_speed", "daf_vs_weight", "convergence", "solve_time")
+FIGURES = ("daf_by_road_class", "daf_vs_speed", "daf_vs_weight", "convergence", "solve_time",
+           "roughness_psd")
 
 
 def tables_stage(samples_path, modal: dict, outputs: dict, n_axles: int = 3):
@@ -253,9 +342,12 @@ def tables_stage(samples_path, modal: dict, outputs: dict, n_axles: int = 3):
     return {name: tables.write_table(frames[name], outputs[name]) for name in TABLES}
 
 
-def figures_stage(samples_path, histories_path, outputs: dict, history_outputs: dict, seed: int = 0):
+def figures_stage(samples_path, histories_path, outputs: dict, history_outputs: dict, seed: int = 0,
+                  roughness: dict | None = None):
     """Write the study figures (PNG): ``outputs`` maps each name of :data:`FIGURES` to a
-    path, ``history_outputs`` each bridge to the path of its representative time history."""
+    path, ``history_outputs`` each bridge to the path of its representative time history;
+    ``roughness`` maps each bridge to its roughness realizations file (required for the
+    ``roughness_psd`` figure)."""
     import xarray as xr
 
     from bridgevbi.study import figures
@@ -268,6 +360,11 @@ def figures_stage(samples_path, histories_path, outputs: dict, history_outputs: 
     # samples are ordered by bridge, stream and road class: shuffle for the running mean
     figures.plot_convergence(samples, shuffle_seed=seed, path=outputs["convergence"])
     figures.plot_solve_time(samples, path=outputs["solve_time"])
+    if "roughness_psd" in outputs:
+        if not roughness:
+            raise ScenarioError("roughness", "the roughness_psd figure needs the realization files")
+        figures.plot_roughness_psd({b: xr.load_dataset(p) for b, p in roughness.items()},
+                                   path=outputs["roughness_psd"])
     available = histories["sample"].values if "sample" in histories.dims else None
     chosen = figures.representative_samples(samples, available=available)
     for bridge, path in history_outputs.items():

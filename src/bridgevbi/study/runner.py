@@ -52,7 +52,7 @@ from typing import Callable
 import numpy as np
 import xarray as xr
 
-from bridgevbi.io import netcdf_bytes, write_bytes_atomic
+from bridgevbi.io import netcdf_bytes, netcdf_safe, write_bytes_atomic
 from bridgevbi.study.summary import select_time_history, summary_variables
 
 #: Environment of the workers of the LocalCluster: one BLAS/OpenMP thread per worker
@@ -170,7 +170,7 @@ def solve_chunk(first: int, scenarios: list, seeds: list, metadata: list, keep: 
 
 
 def solve_chunk_encoded(chunk: dict, scenarios: list, seeds: list, metadata: list
-                        ) -> tuple[bytes, dict, dict]:
+                        ) -> tuple[bytes, dict, dict, xr.Dataset]:
     """:func:`solve_chunk` for the chunk ``chunk`` of the manifest, with its results
     already encoded as NetCDF files (runs on a worker).
 
@@ -185,15 +185,22 @@ def solve_chunk_encoded(chunk: dict, scenarios: list, seeds: list, metadata: lis
         ``{sample index: bytes}`` of the kept time histories.
     stats : dict
         As :func:`solve_chunk`, plus ``encode_s`` [s].
+    samples : xarray.Dataset
+        The chunk's samples as stored in ``chunk_file`` (strings as unicode), so that
+        the collecting process need not decode the file.
     """
     samples, histories, stats = solve_chunk(chunk["first"], scenarios, seeds, metadata, chunk["keep"])
     te = time.perf_counter()
     samples.attrs = {"complete": 1, "chunk_index": chunk["index"], "chunk_hash": chunk["hash"],
                      "first_sample": chunk["first"], "n_samples": chunk["stop"] - chunk["first"]}
-    encoded = netcdf_bytes(samples), {i: netcdf_bytes(h) for i, h in histories.items()}
+    chunk_file = netcdf_bytes(samples)
+    history_files = {i: netcdf_bytes(h) for i, h in histories.items()}
+    # what a reader of chunk_file gets (same values, dtypes and attrs; tested), without
+    # decoding the file again
+    decoded = netcdf_safe(samples)
     stats = {**stats, "encode_s": time.perf_counter() - te, "finished": time.time()}
     stats["worker_s"] += stats["encode_s"]
-    return encoded[0], encoded[1], stats
+    return chunk_file, history_files, stats, decoded
 
 
 def _stack(summaries) -> xr.Dataset:
@@ -320,11 +327,11 @@ def run_samples(scenarios: list[dict], output_dir, chunk_size: int = 50, n_worke
     spans = []      # (worker process, start, end) [s since the epoch] of each chunk solved
 
     def finish(chunk, result):
-        chunk_file, history_files, stats = result
+        chunk_file, history_files, stats, decoded = result
         tw = time.perf_counter()
         _write_chunk(out, chunk, chunk_file, history_files)
-        # read back while the workers go on: the final combine then only concatenates
-        loaded[chunk["file"]] = _load_complete_chunk(out, chunk)
+        # as read back from the file, on the worker: the final combine only concatenates
+        loaded[chunk["file"]] = decoded
         timing["write_s"] += time.perf_counter() - tw
         for key in ("simulate_s", "kernel_s", "worker_s"):
             timing[key] += stats[key]
