@@ -1,6 +1,7 @@
 # Default Monte Carlo DAF study (validated against workflow/schemas/config.schema.yaml, which
 # documents every key and its default).  `snakemake --cores 2` runs it in about a minute:
-# two bridges x (up to 60 free-flow events + 20 general + 20 busy platoons) x road classes A-C.
+# two bridges x (up to 100 free-flow events + 30 general + 30 busy platoons) x road classes A-C
+# = 879 coupled solves.
 study: default
 seed: 2026
 bridges:
@@ -19,18 +20,18 @@ bridges:
 traffic:
   - name: two_way                   # free-flowing: one lane each way, M1-M7 uniform, TVDUM weights
     sampler:
-      n_vehicles: 60
+      n_vehicles: 100
       lanes: [{lane: 0, direction: 1}, {lane: 1, direction: -1}]
       spacing: {distribution: gamma, shape: 2.0, mean: 150.0}        # clear gap [m]
       speed: {distribution: uniform, min: 11.11, max: 27.78}        # 40-100 km/h [m/s]
     events: {method: presence}      # single and multiple-presence events
   # TVDUM Table 2 (src/bridgevbi/traffic/TVDUM_TABLE2.md): the deck is never empty, so the
-  # stream is cut into platoons of 20 consecutive vehicles (10 per lane), each a sample.
+  # stream is cut into platoons of 20 consecutive vehicles (about 10 per lane), each a sample.
   # One speed per lane: with mixed speeds in a lane the no-overlap rule would open the gaps.
   - name: general                   # lognormal gaps, mean 12.6 m
     sampler:
       operation: general
-      n_vehicles: 200
+      n_vehicles: 300
       lanes:
         - {lane: 0, direction: 1, speed: {distribution: fixed, value: 22.22}}    # 80 km/h
         - {lane: 1, direction: -1, speed: {distribution: fixed, value: 27.78}}   # 100 km/h
@@ -38,16 +39,16 @@ traffic:
   - name: busy                      # gamma gaps, mean 1.8 m
     sampler:
       operation: busy
-      n_vehicles: 200
+      n_vehicles: 300
       lanes:
         - {lane: 0, direction: 1, speed: {distribution: fixed, value: 11.11}}    # 40 km/h
         - {lane: 1, direction: -1, speed: {distribution: fixed, value: 16.67}}   # 60 km/h
     events: {method: platoon, vehicles_per_event: 20}
 road_classes: [A, B, C]
-events_per_bridge: 60
+events_per_bridge: 100
 lead_in_length: 50.0
 keep_histories: 3
 solver: {method: coupled, time_step: 0.005}
-chunk_size: 30
+chunk_size: 50
 scheduler_address: null
 scenarios: [yang_yau_sprung_mass]

@@ -21,6 +21,10 @@ def test_traffic_then_events(tmp_path, capsys):
     assert vehicles["event_id"].nunique() == len(summary)
     assert summary["n_vehicles"].sum() == len(table)
     assert "events from 100 vehicles" in capsys.readouterr().out
+    platoons = tmp_path / "platoons.parquet"
+    assert main(["events", str(table_path), "--bridge-length", "40", "-o", str(platoons), "--platoon", "30"]) == 0
+    summary = read_frame(tmp_path / "platoons_summary.csv")
+    assert list(summary["n_vehicles"]) == [30, 30, 30] and set(summary["event_type"]) == {"platoon"}
 
 
 def test_same_seed_same_file(tmp_path):

@@ -26,8 +26,9 @@ def surfaces(tmp_path_factory):
 
 def test_layout_and_seed_rule(surfaces):
     """Realization r of class c is build_road_profile with the generator of
-    SeedSequence(seed, spawn_key=(2, bridge, ISO rank of c, r)), bit for bit; it does not
-    depend on how many realizations or which other classes were asked for."""
+    SeedSequence(seed, spawn_key=(2, bridge, ISO rank of c, r)), bit for bit in the
+    stored single precision; it does not depend on how many realizations or which other
+    classes were asked for."""
     ds, _ = surfaces
     assert ds["elevation"].dims == ("road_class", "realization", "lane", "x")
     assert ds["elevation"].shape[:3] == (2, 6, 2) and ds.attrs["grid_spacing_m"] == pytest.approx(0.05)
@@ -35,7 +36,9 @@ def test_layout_and_seed_rule(surfaces):
     assert str(ds["seed_spawn_key"].sel(road_class="C", realization=4).values) == "2,1,2,4"
     rng = np.random.default_rng(np.random.SeedSequence(SEED, spawn_key=(2, 1, 2, 4)))
     ref = build_road_profile({"roughness": "C"}, 2, *EXTENT, rng)
-    np.testing.assert_array_equal(ds["elevation"].sel(road_class="C", realization=4).values, ref.elevation)
+    assert ds["elevation"].dtype == np.float32
+    np.testing.assert_array_equal(ds["elevation"].sel(road_class="C", realization=4).values,
+                                  ref.elevation.astype(np.float32))
     fewer = realizations(SEED, 1, ["C"], 5, 2, *EXTENT)
     np.testing.assert_array_equal(fewer["elevation"].sel(road_class="C").values,
                                   ds["elevation"].sel(road_class="C").values[:5])

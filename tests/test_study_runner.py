@@ -6,6 +6,7 @@ import os
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -104,6 +105,16 @@ def test_samples_are_the_events_summaries(reference):
     assert ds.attrs["git_commit"]  # a hash, or "unknown" outside a git checkout
     assert ds.attrs["n_samples_computed"] == N and ds.attrs["n_chunks_computed"] == 3
     assert 0.0 <= ds.attrs["outside_simulate_share"] < 1.0 and ds.attrs["throughput_samples_per_s"] > 0
+    # the breakdown accounts for all of the core time outside simulate(); dask and I/O are
+    # part of it (the summaries are not)
+    from bridgevbi.study.runner import OVERHEAD_PARTS
+
+    a = ds.attrs
+    parts = {k: a[f"overhead_{k}_core_s"] for k in OVERHEAD_PARTS}
+    assert all(v >= 0 for k, v in parts.items() if k != "other")
+    core = a["worker_slots"] * a["solve_wall_time_s"]
+    assert sum(parts.values()) == pytest.approx(core - a["simulate_time_s"], rel=1e-9)
+    assert 0.0 <= a["dask_io_share"] <= a["outside_simulate_share"] + 1e-12
     assert ds.attrs["kernel_time_s"] <= ds.attrs["simulate_time_s"] <= ds.attrs["solve_wall_time_s"]
 
 
@@ -298,3 +309,37 @@ def test_local_cluster_workers_are_pinned_to_one_thread(monkeypatch):
         assert env["OMP_NUM_THREADS"] == env["OPENBLAS_NUM_THREADS"] == env["MKL_NUM_THREADS"] == "1"
         assert env["MALLOC_TRIM_THRESHOLD_"] is None
     assert os.environ["OMP_NUM_THREADS"] == "7"
+
+
+def test_code_digest_follows_the_package_source_only(tmp_path, monkeypatch):
+    """Chunks are fingerprinted with the package's source files, not the git commit: an
+    edit of a module changes the digest; a file that is not source (a compiled cache, an
+    editor backup) does not."""
+    import shutil
+
+    from bridgevbi.study import runner
+
+    pkg = tmp_path / "bridgevbi"
+    shutil.copytree(Path(runner.__file__).resolve().parents[1], pkg,
+                    ignore=shutil.ignore_patterns("__pycache__"))
+    monkeypatch.setattr(runner, "__file__", str(pkg / "study" / "runner.py"))
+    before = runner.code_digest()
+    (pkg / "study" / "notes.txt").write_text("not source")
+    (pkg / "road.py.orig").write_text("backup")
+    assert runner.code_digest() == before
+    with open(pkg / "road.py", "a") as fh:
+        fh.write("\n# a change\n")
+    assert runner.code_digest() != before
+
+
+def test_costlier_chunks_are_estimated_costlier():
+    """The submission order puts long, many-vehicle events first: a 20-vehicle platoon on
+    a 120 m deck outweighs one vehicle on a 20 m deck, and a malformed scenario still
+    gets a cost (ordering must never fail a study)."""
+    from bridgevbi.study.runner import _chunk_cost
+
+    single = scenario(15.0)
+    platoon = {**scenario(15.0), "bridge": {**single["bridge"], "spans": [40.0, 40.0, 40.0], "modes": 20},
+               "vehicles": [{"model": "M1", "speed": 15.0, "position": -10.0 - 12.0 * k} for k in range(20)]}
+    assert _chunk_cost([platoon]) > 10 * _chunk_cost([single])
+    assert _chunk_cost([{"vehicles": "nonsense"}]) > 0

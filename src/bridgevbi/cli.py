@@ -5,8 +5,9 @@
 ``bridgevbi traffic CONFIG.yaml -o TRAFFIC.parquet [--plot FIG.png]``
     a traffic stream: Monte Carlo table (``method: monte_carlo``) or cellular-automaton
     trajectories (``method: cellular_automaton``);
-``bridgevbi events TRAFFIC.parquet --bridge-length L -o EVENTS.parquet``
-    multiple-presence events cut from a stream, with their summary and statistics;
+``bridgevbi events TRAFFIC.parquet --bridge-length L -o EVENTS.parquet [--platoon N]``
+    multiple-presence events (or platoons of N vehicles) cut from a stream, with their
+    summary and statistics;
 ``bridgevbi wim WIM.csv -o TRAFFIC.parquet``
     weigh-in-motion records as a traffic table;
 ``bridgevbi vehicles``
@@ -108,7 +109,8 @@ def _events(args) -> int:
     from bridgevbi.traffic.table import read_table, write_frame
 
     table = read_table(args.traffic)
-    vehicles, summary = cut_events(table, args.bridge_length, lead_in_length=args.lead_in)
+    grouping = {"method": "platoon", "vehicles_per_event": args.platoon} if args.platoon else {}
+    vehicles, summary = cut_events(table, args.bridge_length, lead_in_length=args.lead_in, **grouping)
     write_frame(vehicles, args.output)
     summary_path = args.summary or str(args.output).rsplit(".", 1)[0] + "_summary.csv"
     write_frame(summary, summary_path)
@@ -155,6 +157,8 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--lead-in", type=float, default=50.0, help="approach length before the first vehicle enters [m]")
     e.add_argument("-o", "--output", required=True, help="vehicles by event (Parquet or CSV)")
     e.add_argument("--summary", default=None, help="event summary file (default: OUTPUT_summary.csv)")
+    e.add_argument("--platoon", type=int, default=None, metavar="N",
+                   help="cut platoons of N consecutive vehicles instead (dense traffic, TVDUM samples)")
     e.set_defaults(func=_events)
     w = sub.add_parser("wim", help="import weigh-in-motion records as a traffic table")
     w.add_argument("csv", help="WIM CSV (timestamp, lane, direction, speed, axle_spacings, axle_loads)")

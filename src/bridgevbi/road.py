@@ -845,7 +845,7 @@ def _read_realizations_cached(path: str, mtime_ns: int, size: int):
     key = "file"  # replaced by the caller's key when re-raised
     try:
         with xr.open_dataset(path) as ds:
-            elevation = ds["elevation"].transpose("road_class", "realization", "lane", "x").values
+            elevation = ds["elevation"].transpose("road_class", "realization", "lane", "x").values.astype(float)
             classes = [str(c) for c in ds["road_class"].values]
             x = ds["x"].values.astype(float)
     except (OSError, ValueError, KeyError) as exc:

@@ -263,20 +263,28 @@ TIMING_FIELDS = (
     ("throughput_samples_per_s", "throughput", "samples/s"),
     ("simulate_time_s", "time in simulate(), all workers", "s"),
     ("kernel_time_s", "of which in the solver kernel", "s"),
-    ("outside_simulate_share", "share of the core time outside simulate() (dask, I/O, idle)", "1"),
+    ("outside_simulate_share", "share of the core time outside simulate() (dask, I/O, summaries, idle)", "1"),
+    ("dask_io_share", "share of the core time in dask and I/O (breakdown below)", "1"),
     ("cluster_start_time_s", "dask cluster start", "s"),
     ("write_time_s", "chunk and history writes", "s"),
 )
 
 
 def timing_markdown(attrs: dict) -> str:
-    """The solve stage's timing (``run_samples`` attrs) as a Markdown table."""
+    """The solve stage's timing (``run_samples`` attrs) as Markdown: the headline figures
+    and, when samples were solved, the breakdown of the core time outside simulate()."""
+    from bridgevbi.study.runner import overhead_markdown
+
     rows = ["| quantity | value | unit |", "| :-- | --: | :-- |"]
     for key, text, unit in TIMING_FIELDS:
         if key in attrs:
             value = float(attrs[key])
             rows.append(f"| {text} | {value:.4g} | {unit} |")
-    return "\n".join(rows) + "\n"
+    text = "\n".join(rows) + "\n"
+    if any(k.startswith("overhead_") for k in attrs):
+        text += ("\nCore time (worker slots × wall time) outside simulate(), by part:\n\n"
+                 + overhead_markdown(attrs))
+    return text
 
 
 def solve_stage(design_path, samples_output, histories_output, chunk_dir, study_seed: int,

@@ -9,7 +9,8 @@ the FFT synthesis (for the default band a 131 072-point FFT per lane, more than 
 coupled solve of a single light vehicle costs) out of the solve stage.
 
 File layout (NetCDF), one per bridge
-    ``elevation (road_class, realization, lane, x)`` [m], positive upward, on the uniform
+    ``elevation (road_class, realization, lane, x)`` [m], positive upward, stored in single
+    precision (half the size; 1e-7 relative, far below any roughness that matters), on the uniform
     grid ``x`` [m] (deck from 0 to its length ``L``; the grid runs from
     ``-(approach + margin)`` to ``L + approach + margin``), and
     ``seed_spawn_key (road_class, realization)`` (text), the spawn key of the
@@ -112,9 +113,10 @@ def realizations(study_seed: int, bridge_index: int, road_classes, n_realization
         profiles.append(row)
         keys.append(row_keys)
     ds = xr.Dataset(
-        {"elevation": (("road_class", "realization", "lane", "x"), np.asarray(profiles),
+        {"elevation": (("road_class", "realization", "lane", "x"), np.asarray(profiles, dtype=np.float32),
                        {"units": "m", "long_name": "road elevation, positive upward",
-                        "description": "ISO 8608 random roughness (bridgevbi.road), each lane independent"}),
+                        "description": "ISO 8608 random roughness (bridgevbi.road), each lane independent; "
+                                       "single precision (1e-7 relative: 1 nm on a 10 mm profile)"}),
          "seed_spawn_key": (("road_class", "realization"), np.asarray(keys, dtype=str),
                             {"long_name": "spawn key of the realization's SeedSequence under the study seed"})},
         coords={"road_class": ("road_class", classes),

@@ -15,8 +15,9 @@ Resumability
     ``output_dir/chunk_NNNNN.nc`` through a temporary file and an atomic rename, so a chunk
     file either is complete or does not exist.  A rerun skips every chunk whose file is
     readable, holds the expected samples and carries the fingerprint (hash of its
-    scenarios, metadata, seeds, package version, git commit and the contents of the
-    declared input files) of the current request;
+    scenarios, metadata, seeds, package version, the package's source files
+    (:func:`code_digest`) and the contents of the declared input files) of the current
+    request;
     an interrupted run therefore redoes at most the chunks that were in flight, one per
     worker.  ``output_dir/manifest.json`` lists the chunks of the current request;
     :func:`combine_chunks` reads it, so stale chunk files of an earlier, different study
@@ -40,6 +41,7 @@ BLAS/OpenMP pinned to one thread: :func:`run_samples` does so for its own
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import logging
@@ -142,8 +144,9 @@ def solve_chunk(first: int, scenarios: list, seeds: list, metadata: list, keep: 
     """
     started = time.time()
     t0 = time.perf_counter()
-    import bridgevbi
+    import bridgevbi    # the first chunk of a fresh worker process pays for the imports
 
+    import_s = time.perf_counter() - t0
     keep = set(keep)
     summaries, histories, sim_times = [], {}, []
     for j, (scenario, child, meta) in enumerate(zip(scenarios, seeds, metadata)):
@@ -164,7 +167,7 @@ def solve_chunk(first: int, scenarios: list, seeds: list, metadata: list, keep: 
                                        {"units": "s", "long_name": "wall time of bridgevbi.simulate"})
     stats = {"simulate_s": float(np.sum(sim_times)),
              "kernel_s": float(np.nansum(samples["solver_wall_time_s"].values)),
-             "worker_s": time.perf_counter() - t0,
+             "worker_s": time.perf_counter() - t0, "import_s": import_s,
              "started": started, "process": os.getpid()}
     return samples, histories, stats
 
@@ -269,7 +272,7 @@ def run_samples(scenarios: list[dict], output_dir, chunk_size: int = 50, n_worke
         Files the scenarios refer to (modal dataset, road profiles, vehicle database):
         their contents enter the chunk fingerprints, so that chunks solved with an older
         version of a file are not reused.  The scenarios themselves, the metadata, the
-        seeds, the package version and the git commit always enter.
+        seeds, the package version and its source files (:func:`code_digest`) always enter.
 
     Returns
     -------
@@ -278,6 +281,9 @@ def run_samples(scenarios: list[dict], output_dir, chunk_size: int = 50, n_worke
         timing of this run in the attrs: ``solve_wall_time_s`` (whole call, including the
         cluster start and the final read), ``simulate_time_s`` (sum of per-sample
         simulate() times), ``kernel_time_s`` (sum of solver kernel times),
+        the breakdown of the core time outside simulate() (:data:`OVERHEAD_PARTS`,
+        ``overhead_<part>_core_s``) and ``dask_io_share``, the share of the dask and I/O
+        parts,
         ``throughput_samples_per_s``, ``worker_slots`` and ``outside_simulate_share``
         = 1 - simulate_time_s / (worker_slots * solve_wall_time_s), the share of the
         granted core time spent in dask, I/O, aggregation or idle.  Samples reused from
@@ -301,7 +307,7 @@ def run_samples(scenarios: list[dict], output_dir, chunk_size: int = 50, n_worke
     provenance = study_provenance(seed)
     bounds = [(a, min(a + chunk_size, n)) for a in range(0, n, chunk_size)]
     common = {"layout": _LAYOUT, "version": provenance["bridgevbi_version"],
-              "commit": provenance["git_commit"], "entropy": str(seeds[0].entropy) if n else "",
+              "code": code_digest(), "entropy": str(seeds[0].entropy) if n else "",
               "root_spawn_key": list(seeds[0].spawn_key[:-1]) if n else [],
               "inputs": {str(f): _file_digest(f) for f in (input_files or [])}}
     chunks = []
@@ -322,7 +328,8 @@ def run_samples(scenarios: list[dict], output_dir, chunk_size: int = 50, n_worke
     say(f"solve stage: {n} samples in {len(chunks)} chunk(s) of up to {chunk_size}; "
         f"{reused} chunk(s) complete from an earlier run, {len(todo)} to solve")
 
-    timing = {"simulate_s": 0.0, "kernel_s": 0.0, "worker_s": 0.0, "write_s": 0.0}
+    timing = {"simulate_s": 0.0, "kernel_s": 0.0, "worker_s": 0.0, "write_s": 0.0, "import_s": 0.0,
+              "encode_s": 0.0}
     progress = _Progress(say, len(todo), sum(c["stop"] - c["first"] for c in todo))
     spans = []      # (worker process, start, end) [s since the epoch] of each chunk solved
 
@@ -333,7 +340,7 @@ def run_samples(scenarios: list[dict], output_dir, chunk_size: int = 50, n_worke
         # as read back from the file, on the worker: the final combine only concatenates
         loaded[chunk["file"]] = decoded
         timing["write_s"] += time.perf_counter() - tw
-        for key in ("simulate_s", "kernel_s", "worker_s"):
+        for key in ("simulate_s", "kernel_s", "worker_s", "import_s", "encode_s"):
             timing[key] += stats[key]
         spans.append((stats["process"], stats["started"], stats["finished"]))
         progress.done(chunk["stop"] - chunk["first"])
@@ -343,6 +350,7 @@ def run_samples(scenarios: list[dict], output_dir, chunk_size: int = 50, n_worke
         return c, scenarios[a:b], seeds[a:b], metadata[a:b]
 
     cluster_s = stop_s = 0.0
+    setup_s = time.perf_counter() - t_start     # request checks, fingerprints, manifest, reuse
     ready = time.time()
     if not todo:
         slots = 1
@@ -366,7 +374,10 @@ def run_samples(scenarios: list[dict], output_dir, chunk_size: int = 50, n_worke
             progress.start()
             # pure=False: unique keys, so a rerun on a long-lived scheduler never picks up
             # a cancelled or failed task of an earlier run
-            futures = {client.submit(solve_chunk_encoded, *args(c), pure=False): c for c in todo}
+            # the costliest chunks first (longest-processing-time rule), so that the last
+            # ones to finish are short and the workers end together
+            order = sorted(todo, key=lambda c: -_chunk_cost(scenarios[c["first"]:c["stop"]]))
+            futures = {client.submit(solve_chunk_encoded, *args(c), pure=False): c for c in order}
             try:
                 for future in as_completed(futures):
                     finish(futures[future], future.result())
@@ -399,6 +410,8 @@ def run_samples(scenarios: list[dict], output_dir, chunk_size: int = 50, n_worke
     computed = progress.samples_done
     share = 1.0 - timing["simulate_s"] / (slots * wall) if computed else float("nan")
     first_task_s, tail_s = _schedule_gaps(spans, ready)
+    parts = _overhead_parts(slots, wall, timing, spans, ready, setup_s, cluster_s, stop_s, combine_s,
+                            tail_s) if computed else {}
     result.attrs.update({
         "solve_wall_time_s": wall,
         "n_samples_computed": computed,
@@ -417,6 +430,9 @@ def run_samples(scenarios: list[dict], output_dir, chunk_size: int = 50, n_worke
         "outside_simulate_share": share,
         "first_task_delay_s": first_task_s,
         "tail_idle_core_s": tail_s,
+        **{f"overhead_{k}_core_s": v for k, v in parts.items()},
+        "dask_io_share": (sum(parts[k] for k, (kind, _) in OVERHEAD_PARTS.items() if kind != "computation")
+                          / (slots * wall)) if computed else float("nan"),
     })
     say(timing_line(result.attrs))
     return result
@@ -436,7 +452,101 @@ def timing_line(attrs: dict) -> str:
             f"first chunk started {a.get('first_task_delay_s', float('nan')):.2f} s after the cluster was "
             f"ready, tail {a.get('tail_idle_core_s', float('nan')):.2f} core-s, "
             f"summaries and encoding {a['worker_summary_time_s']:.2f} s, writes {a['write_time_s']:.2f} s, "
-            f"final read {a['combine_time_s']:.2f} s]")
+            f"final read {a['combine_time_s']:.2f} s]; dask and I/O "
+            f"{100 * a.get('dask_io_share', float('nan')):.1f} % of the core time")
+
+
+#: The parts of the core time (worker slots × wall time) outside simulate(): name ->
+#: (kind, what it is).  Everything but the summaries counts as dask and I/O, also what
+#: is only a consequence of fanning out over processes (imports, load imbalance).
+OVERHEAD_PARTS = {
+    "cluster": ("dask", "cluster start and stop, all slots waiting"),
+    "dispatch": ("dask", "from the cluster being ready to each worker's first chunk, and between chunks"),
+    "imports": ("dask", "package imports at the start of a fresh worker's first chunk (those made "
+                        "while the task is unpickled show in dispatch)"),
+    "imbalance": ("dask", "workers done while the last chunks finish"),
+    "setup": ("I/O", "request checks, chunk fingerprints, manifest, reading reusable chunks"),
+    "encoding": ("I/O", "chunk and history files encoded on the workers"),
+    "writes": ("I/O", "chunk files written by the collecting process"),
+    "combine": ("I/O", "concatenating the result after the workers are gone"),
+    "summaries": ("computation", "peaks and DAFs of each event (summary_variables)"),
+    "other": ("dask", "not attributed above (collecting process, scheduler, operating system)"),
+}
+
+
+def _overhead_parts(slots, wall, timing, spans, ready, setup_s, cluster_s, stop_s, combine_s, tail_s):
+    """Core-seconds of each :data:`OVERHEAD_PARTS` entry; they add up to
+    slots × wall − simulate time."""
+    by = {}
+    for proc, start, end in spans:
+        by.setdefault(proc, []).append((start, end))
+    dispatch = 0.0
+    for runs in by.values():
+        runs.sort()
+        dispatch += max(runs[0][0] - ready, 0.0) + sum(max(b[0] - a[1], 0.0) for a, b in zip(runs, runs[1:]))
+    dispatch += max(slots - len(by), 0) * max(wall - setup_s - cluster_s - stop_s - combine_s, 0.0)
+    parts = {
+        "cluster": slots * (cluster_s + stop_s),
+        "dispatch": dispatch,
+        "imports": timing["import_s"],
+        "imbalance": tail_s if np.isfinite(tail_s) else 0.0,
+        "setup": slots * setup_s,
+        "encoding": timing["encode_s"],
+        "writes": timing["write_s"],
+        "combine": slots * combine_s,
+        "summaries": timing["worker_s"] - timing["simulate_s"] - timing["import_s"] - timing["encode_s"],
+    }
+    parts["other"] = slots * wall - timing["simulate_s"] - sum(parts.values())
+    return parts
+
+
+def overhead_markdown(attrs: dict) -> str:
+    """The breakdown of the core time outside simulate() as a Markdown table."""
+    total = attrs["worker_slots"] * attrs["solve_wall_time_s"]
+    rows = ["| part | kind | core-s | share of the core time | what |", "| :-- | :-- | --: | --: | :-- |"]
+    for name, (kind, text) in OVERHEAD_PARTS.items():
+        key = f"overhead_{name}_core_s"
+        if key in attrs:
+            value = float(attrs[key])
+            rows.append(f"| {name} | {kind} | {value:.3g} | {100 * value / total:.1f} % | {text} |")
+    return "\n".join(rows) + "\n"
+
+
+def _chunk_cost(scenarios) -> float:
+    """Relative cost of solving a chunk, for ordering only (a wrong guess changes no
+    result): per scenario, the time steps (the time for the slowest vehicle to cover the
+    vehicles' spread, the deck and both approaches) times the work per step (the modes
+    plus two per vehicle), plus a fixed set-up."""
+    return float(sum(_scenario_cost(sc) for sc in scenarios))
+
+
+def _scenario_cost(sc) -> float:
+    try:
+        vehicles = sc.get("vehicles") or []
+        bridge = sc.get("bridge") or {}
+        approach = float((sc.get("road") or {}).get("approach_length", 50.0))
+        positions = [float(v.get("position", 0.0)) for v in vehicles]
+        speed = min(max(float(v.get("speed", 0.0)), 1.0) for v in vehicles)
+        length = _deck_length(bridge)
+        spread = max(positions) - min(positions) if positions else 0.0
+        steps = (spread + length + 2.0 * approach) / speed / float((sc.get("solver") or {}).get("time_step", 0.005))
+        return 2000.0 + steps * (int(bridge.get("modes", 10)) + 2 * len(vehicles))
+    except (TypeError, ValueError, AttributeError, OSError, KeyError):
+        return 2000.0
+
+
+def _deck_length(bridge: dict) -> float:
+    if bridge.get("spans"):
+        return float(sum(float(s) for s in bridge["spans"]))
+    path = bridge.get("modal_file")
+    return _modal_deck_length(str(path)) if isinstance(path, str) else 50.0
+
+
+@functools.lru_cache(maxsize=16)
+def _modal_deck_length(path: str) -> float:
+    with xr.open_dataset(path) as ds:
+        x = ds["x"].values
+    return float(x[-1] - x[0])
 
 
 def _schedule_gaps(spans, ready) -> tuple[float, float]:
@@ -745,6 +855,28 @@ def _git_state() -> tuple[str, int]:
         return head.stdout.strip(), int(bool(status.stdout.strip())) if status.returncode == 0 else -1
     except (OSError, subprocess.SubprocessError):
         return "unknown", -1
+
+
+def code_digest() -> str:
+    """SHA-256 over the package's source and data files (``*.py``, ``*.json``, ``*.yaml``,
+    ``*.md`` under ``bridgevbi/``) and the default vehicle database, in path order.
+
+    It stands for "the code that computes a sample" in the chunk fingerprints: a commit
+    that changes only the workflow, the tests or the documentation leaves it unchanged, so
+    the chunks solved before are reused; any change of the package recomputes them.
+    """
+    from bridgevbi.database import default_database_path
+
+    root = Path(__file__).resolve().parents[1]
+    h = hashlib.sha256()
+    files = sorted(p for p in root.rglob("*") if p.suffix in (".py", ".json", ".yaml", ".md")
+                   and "__pycache__" not in p.parts)
+    for path in files + [default_database_path()]:
+        h.update(str(path.relative_to(root) if root in path.parents else path.name).encode())
+        h.update(b"\0")
+        if path.is_file():
+            h.update(_file_digest(path).encode())
+    return h.hexdigest()
 
 
 def _fingerprint(common, scenarios, metadata, keep, first, stop) -> str:
