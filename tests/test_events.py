@@ -224,3 +224,20 @@ def test_bad_grouping_names_the_key(kwargs, key):
     with pytest.raises(ScenarioError) as err:
         cut_events(stream(HAND), L_BRIDGE, **kwargs)
     assert err.value.key == key
+
+
+def test_events_stage_refuses_a_stream_too_short_for_one_platoon(tmp_path):
+    """A study stream that gives no platoon at all is an error naming the key, not a
+    stream that silently contributes nothing."""
+    from bridgevbi.study.pipeline import events_stage, modal_stage
+    from bridgevbi.traffic.table import write_table
+
+    table = sampler.sample_traffic({"operation": "busy", "n_vehicles": 13}, seed=1)
+    write_table(table, tmp_path / "t.parquet")
+    modal_stage({"name": "b", "spans": [15.0], "flexural_rigidity": 8e9, "mass_per_length": 8e3, "modes": 2},
+                tmp_path / "m.nc")
+    with pytest.raises(ScenarioError, match="needs 100 vehicles") as err:
+        events_stage(tmp_path / "t.parquet", tmp_path / "m.nc", tmp_path / "e.parquet", tmp_path / "s.csv",
+                     events={"method": "platoon", "vehicles_per_event": 100}, stream="dense")
+    assert err.value.key == "traffic[dense].events.vehicles_per_event"
+    assert not (tmp_path / "e.parquet").exists()

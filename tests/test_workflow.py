@@ -150,8 +150,20 @@ def test_changing_road_classes_reruns_only_design_and_solve(tiny_study, tmp_path
     proc = run("-n", "--cores", "2", "--configfile", str(cfg), "--quiet", "rules")
     out = proc.stdout + proc.stderr
     assert proc.returncode == 0, out
-    assert "design" in out and "solve" in out
+    assert "design" in out and "solve" in out and "roughness" in out
     for rule in ("traffic ", "modal ", "events "):
+        assert rule not in out, out
+
+
+def test_changing_the_time_step_keeps_traffic_and_roads(tiny_study, tmp_path):
+    """A solver parameter reruns the design and the solves; the traffic, the modal model,
+    the events and the road roughness realizations stay."""
+    cfg = write_config(tmp_path, "dt", solver={"method": "coupled", "time_step": 0.005})
+    proc = run("-n", "--cores", "2", "--configfile", str(cfg), "--quiet", "rules")
+    out = proc.stdout + proc.stderr
+    assert proc.returncode == 0, out
+    assert "design" in out and "solve" in out
+    for rule in ("traffic ", "modal ", "events ", "roughness "):
         assert rule not in out, out
 
 

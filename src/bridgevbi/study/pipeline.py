@@ -127,12 +127,12 @@ def deck_length(modal_path) -> float:
 
 
 def events_stage(traffic_path, modal_path, output, summary_output, lead_in_length=50.0,
-                 events: dict | None = None):
+                 events: dict | None = None, stream: str = ""):
     """Cut a traffic stream into events for one bridge; write vehicles and summary.
 
     ``events`` is the stream's ``events`` config entry, ``{"method": "presence"}``
     (default) or ``{"method": "platoon", "vehicles_per_event": n}``
-    (:func:`bridgevbi.traffic.events.cut_events`)."""
+    (:func:`bridgevbi.traffic.events.cut_events`); ``stream`` names the stream in errors."""
     from bridgevbi.traffic.events import cut_events
     from bridgevbi.traffic.table import read_table, write_frame
 
@@ -140,7 +140,7 @@ def events_stage(traffic_path, modal_path, output, summary_output, lead_in_lengt
     method = events.pop("method", "presence")
     n = events.pop("vehicles_per_event", None)
     if events:
-        raise ScenarioError("traffic[].events", f"unknown keys {sorted(events)}; expected method, "
+        raise ScenarioError(f"traffic[{stream}].events", f"unknown keys {sorted(events)}; expected method, "
                                                 "vehicles_per_event")
     table = read_table(traffic_path)
     try:
@@ -149,7 +149,12 @@ def events_stage(traffic_path, modal_path, output, summary_output, lead_in_lengt
     except ScenarioError as exc:
         if exc.key not in ("method", "vehicles_per_event"):
             raise
-        raise ScenarioError(f"traffic[].events.{exc.key}", exc.message) from None
+        raise ScenarioError(f"traffic[{stream}].events.{exc.key}", exc.message) from None
+    if summary.empty:
+        raise ScenarioError(f"traffic[{stream}].events.vehicles_per_event" if method == "platoon"
+                            else f"traffic[{stream}].sampler",
+                            f"the stream of {len(table)} vehicles gives no events"
+                            + (f" (a platoon needs {n} vehicles)" if method == "platoon" else ""))
     write_frame(summary, summary_output)
     return write_frame(vehicles, output)
 
