@@ -38,17 +38,23 @@ def _loads_on_deck(bridge, positions, forces):
 
 
 def static_part(bridge: ModalBridge, response, stations, positions, forces, contact_lane):
-    """Σ_c I_R(x; x_c(t)) P_c(t) over the contacts on the deck, shape (n_t, n_st)."""
+    """Σ_c I_R(x; x_c(t)) P_c(t) over the contacts on the deck, shape (n_t, n_st).
+
+    Each contact is evaluated only over the steps from its first to its last on the deck
+    (elsewhere its term is zero): in a long platoon a contact spends a tenth of the event
+    on the deck."""
     f, on = _loads_on_deck(bridge, positions, forces)
     out = np.zeros((positions.shape[0], len(stations)))
     for lane in np.unique(contact_lane):
         table = bridge.influence_at(response, int(lane), stations)  # (n_st, n_x)
         for c in np.nonzero(contact_lane == lane)[0]:
-            if not on[:, c].any():
+            steps = np.flatnonzero(on[:, c])
+            if steps.size == 0:
                 continue
-            il = np.stack([np.interp(positions[:, c], bridge.x, row, left=0.0, right=0.0)
+            window = slice(steps[0], steps[-1] + 1)
+            il = np.stack([np.interp(positions[window, c], bridge.x, row, left=0.0, right=0.0)
                            for row in table], axis=1)
-            out += il * f[:, c:c + 1]
+            out[window] += il * f[window, c:c + 1]
     return out
 
 
