@@ -1,7 +1,7 @@
 # bridgevbi Monte Carlo DAF study.  One .smk per stage under workflow/rules/, helpers in
 # common.smk, config validated against workflow/schemas/config.schema.yaml.
 #
-#   traffic -> modal -> roughness -> events -> design -> solve (dask) -> samples.nc
+#   traffic -> modal -> events -> roughness -> design -> solve (dask) -> samples.nc
 #   -> tables, figures
 #   (`snakemake --cores 2 --report report.html` afterwards collects figures and tables)
 

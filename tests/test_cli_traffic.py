@@ -25,6 +25,9 @@ def test_traffic_then_events(tmp_path, capsys):
     assert main(["events", str(table_path), "--bridge-length", "40", "-o", str(platoons), "--platoon", "30"]) == 0
     summary = read_frame(tmp_path / "platoons_summary.csv")
     assert list(summary["n_vehicles"]) == [30, 30, 30] and set(summary["event_type"]) == {"platoon"}
+    capsys.readouterr()
+    assert main(["events", str(table_path), "--bridge-length", "40", "-o", str(platoons), "--platoon", "0"]) == 2
+    assert "vehicles_per_event" in capsys.readouterr().err
 
 
 def test_same_seed_same_file(tmp_path):

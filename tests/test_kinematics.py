@@ -40,3 +40,12 @@ def test_several_vehicles_and_edge_cases():
     assert exit_time([parked], [5.0], *DECK) is None
     slow = VehicleKinematics(-10.0, 0.001, 1)      # would take 55 000 s: beyond the horizon
     assert exit_time([slow], [5.0], *DECK) is None
+
+
+@pytest.mark.parametrize("a", [1e-13, -1e-13, 1e-9, -1e-9, 1e-6])
+def test_tiny_accelerations_approach_the_constant_speed_time(a):
+    """t = 2D / (v + sqrt(v² + 2aD)) has no cancellation: for |a| → 0 it tends to D/v,
+    with the first-order correction -a D² / (2 v³) (v = 20 m/s, D = 100 m)."""
+    kin = VehicleKinematics(-55.0, 20.0, 1, a)       # rear axle 100 m from the exit end
+    t = exit_time([kin], [5.0], *DECK)
+    assert t == pytest.approx(5.0 - a * 100.0 ** 2 / (2 * 20.0 ** 3), abs=1e-12)

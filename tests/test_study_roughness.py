@@ -141,3 +141,26 @@ def test_broken_file_names_the_key(tmp_path):
     with pytest.raises(ScenarioError, match="realizations file") as err:
         build_road_profile({"roughness": {"file": str(bad), "class": "A", "realization": 0}}, 1, 0.0, 1.0, None)
     assert err.value.key == "road.roughness.file"
+
+
+def test_relative_file_is_found_beside_the_scenario(surfaces, tmp_path):
+    """As for measured profiles, a relative realizations path refers to the scenario's
+    folder (base_dir), not the working directory."""
+    import shutil
+
+    ds, path = surfaces
+    shutil.copy(path, tmp_path / "roads.nc")
+    road = build_road_profile({"roughness": {"file": "roads.nc", "class": "A", "realization": 1}},
+                              1, -10.0, 30.0, None, base_dir=tmp_path)
+    i0 = int(np.searchsorted(ds["x"].values, -10.0 + 1e-9)) - 1
+    assert road.elevation[0, 0] == ds["elevation"].sel(road_class="A", realization=1, lane=0).values[i0]
+
+
+def test_descending_grid_is_refused(tmp_path):
+    ds = realizations(1, 0, ["A"], 1, 1, 0.0, 10.0)
+    flipped = ds.isel(x=slice(None, None, -1))
+    write_netcdf_atomic(flipped, tmp_path / "down.nc")
+    with pytest.raises(ScenarioError, match="uniform ascending") as err:
+        build_road_profile({"roughness": {"file": str(tmp_path / "down.nc"), "class": "A", "realization": 0}},
+                           1, 1.0, 9.0, None)
+    assert err.value.key == "road.roughness.file"

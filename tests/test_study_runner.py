@@ -114,6 +114,12 @@ def test_samples_are_the_events_summaries(reference):
     assert all(v >= 0 for k, v in parts.items() if k != "other")
     core = a["worker_slots"] * a["solve_wall_time_s"]
     assert sum(parts.values()) == pytest.approx(core - a["simulate_time_s"], rel=1e-9)
+    # no part counted twice: the remainder is not negative beyond the disagreement of the
+    # clocks that measure the parts (wall clock on the workers, perf_counter here), far
+    # below 1 % of the core time
+    assert parts["other"] >= -0.01 * core
+    # in-process, writing chunks is this process's own time; it is in the breakdown once
+    assert parts["writes"] == pytest.approx(a["write_time_s"])
     assert 0.0 <= a["dask_io_share"] <= a["outside_simulate_share"] + 1e-12
     assert ds.attrs["kernel_time_s"] <= ds.attrs["simulate_time_s"] <= ds.attrs["solve_wall_time_s"]
 
@@ -286,14 +292,20 @@ def _worker_environment():
     import os as _os
     import sys as _sys
 
+    import numpy  # noqa: F401 - loads the BLAS whose thread pool is inspected
+    from threadpoolctl import threadpool_info
+
     keys = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "MALLOC_TRIM_THRESHOLD_")
-    return {**{k: _os.environ.get(k) for k in keys}, "numpy_loaded": "numpy" in _sys.modules}
+    return {**{k: _os.environ.get(k) for k in keys}, "numpy_loaded": "numpy" in _sys.modules,
+            "blas_threads": sorted({int(i["num_threads"]) for i in threadpool_info()})}
 
 
 def test_local_cluster_workers_are_pinned_to_one_thread(monkeypatch):
-    """The workers (forked from a forkserver) see one BLAS/OpenMP thread and dask's
-    MALLOC_TRIM_THRESHOLD_ removed, whatever the parent's environment says; the parent's
-    environment is left as it was."""
+    """The workers (forked from a forkserver) run their BLAS and OpenMP pools with one
+    thread (the pools themselves, read with threadpoolctl, not only the environment, which
+    a forkserver started earlier could contradict) and have dask's MALLOC_TRIM_THRESHOLD_
+    removed, whatever the parent's environment says; the parent's environment is left as
+    it was."""
     from bridgevbi.study.runner import _connect
 
     monkeypatch.setenv("OMP_NUM_THREADS", "7")
@@ -308,6 +320,7 @@ def test_local_cluster_workers_are_pinned_to_one_thread(monkeypatch):
     for env in envs.values():
         assert env["OMP_NUM_THREADS"] == env["OPENBLAS_NUM_THREADS"] == env["MKL_NUM_THREADS"] == "1"
         assert env["MALLOC_TRIM_THRESHOLD_"] is None
+        assert env["blas_threads"] == [1], env
     assert os.environ["OMP_NUM_THREADS"] == "7"
 
 
@@ -343,3 +356,27 @@ def test_costlier_chunks_are_estimated_costlier():
                "vehicles": [{"model": "M1", "speed": 15.0, "position": -10.0 - 12.0 * k} for k in range(20)]}
     assert _chunk_cost([platoon]) > 10 * _chunk_cost([single])
     assert _chunk_cost([{"vehicles": "nonsense"}]) > 0
+
+
+def test_overhead_parts_count_each_second_once():
+    """Synthetic timeline: setup 0.1 s, two chunks of 1 s (0.9 s in simulate, 0.05 s
+    encoding each), 0.2 s of writing between them in-process; combine 0.05 s.  Every
+    core-second lands in exactly one part and nothing is left over.  With two dask
+    workers the collecting process's writes overlap the chunks and cost no slot time."""
+    from bridgevbi.study.runner import _overhead_parts
+
+    timing = {"simulate_s": 1.8, "worker_s": 2.0, "import_s": 0.0, "encode_s": 0.1, "write_s": 0.2}
+    spans = [("h:1", 0.1, 1.1), ("h:1", 1.3, 2.3)]
+    p = _overhead_parts(1, 2.35, timing, spans, ready=0.1, setup_s=0.1, cluster_s=0.0, stop_s=0.0,
+                        combine_s=0.05, tail_s=0.0, in_process=True)
+    assert p["writes"] == pytest.approx(0.2) and p["dispatch"] == pytest.approx(0.0, abs=1e-12)
+    assert p["setup"] == pytest.approx(0.1) and p["combine"] == pytest.approx(0.05)
+    assert p["encoding"] == pytest.approx(0.1) and p["summaries"] == pytest.approx(0.1)
+    assert p["other"] == pytest.approx(0.0, abs=1e-12)
+    # two workers, one chunk each, cluster up in 0.5 s, the second worker done 0.3 s early
+    timing = {"simulate_s": 1.8, "worker_s": 1.7 + 0.2, "import_s": 0.0, "encode_s": 0.1, "write_s": 0.2}
+    spans = [("h:1", 0.6, 1.6), ("h:2", 0.6, 1.3)]
+    p = _overhead_parts(2, 1.7, timing, spans, ready=0.6, setup_s=0.1, cluster_s=0.5, stop_s=0.0,
+                        combine_s=0.0, tail_s=0.3, in_process=False)
+    assert p["writes"] == 0.0 and p["cluster"] == pytest.approx(1.0) and p["imbalance"] == pytest.approx(0.3)
+    assert sum(p.values()) == pytest.approx(2 * 1.7 - 1.8)

@@ -109,7 +109,7 @@ def _events(args) -> int:
     from bridgevbi.traffic.table import read_table, write_frame
 
     table = read_table(args.traffic)
-    grouping = {"method": "platoon", "vehicles_per_event": args.platoon} if args.platoon else {}
+    grouping = {"method": "platoon", "vehicles_per_event": args.platoon} if args.platoon is not None else {}
     vehicles, summary = cut_events(table, args.bridge_length, lead_in_length=args.lead_in, **grouping)
     write_frame(vehicles, args.output)
     summary_path = args.summary or str(args.output).rsplit(".", 1)[0] + "_summary.csv"

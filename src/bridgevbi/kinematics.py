@@ -172,12 +172,12 @@ def _uniform_motion_exit(kin, length, bridge_start, bridge_end):
     v, a = kin.speed, kin.acceleration
     if a == 0.0:
         return distance / v if v > 0 else None
-    if a > 0:
-        return (-v + np.sqrt(v * v + 2.0 * a * distance)) / a
-    reach = v * v / (-2.0 * a)                 # distance to standstill
-    if reach <= distance:
+    if a < 0 and v * v / (-2.0 * a) <= distance:   # stops before: distance to standstill
         return None
-    return (v - np.sqrt(v * v + 2.0 * a * distance)) / -a
+    # the smaller root of a t²/2 + v t - D = 0, written without the cancellation of
+    # (-v + sqrt(v² + 2 a D)) / a for small |a|
+    root = np.sqrt(max(v * v + 2.0 * a * distance, 0.0))
+    return 2.0 * distance / (v + root) if v + root > 0 else None
 
 
 def _searched_exit(kinematics, vehicle_length, bridge_start, bridge_end, horizon, step):

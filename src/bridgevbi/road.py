@@ -790,7 +790,7 @@ class RoadProfile:
         return (e[i + 1] - e[i]) / self.dx
 
 
-def _parse_roughness(spec, key: str):
+def _parse_roughness(spec, key: str, base_dir=None):
     """Return None (no roughness), (gd_n0, band, waviness, seed) or, for a mapping with
     ``file``, the :class:`StoredRoughness` it names."""
     if spec is None or (isinstance(spec, str) and spec.strip().lower() == "none"):
@@ -804,7 +804,7 @@ def _parse_roughness(spec, key: str):
         return ISO8608_CLASSES[spec.strip().upper()], DEFAULT_BAND, 2.0, None
     spec = _mapping(spec, key, "'none', an ISO 8608 class letter A to H or a mapping")
     if "file" in spec:
-        return _parse_stored_roughness(spec, key)
+        return _parse_stored_roughness(spec, key, base_dir)
     _check_keys(spec, _ROUGHNESS_KEYS, key)
     if ("class" in spec) == ("gd_n0" in spec):
         raise ScenarioError(f"{key}.class", "expected exactly one of 'class' (A to H) or "
@@ -836,7 +836,7 @@ REALIZATIONS_LAYOUT = ("elevation (road_class, realization, lane, x) [m]; coordi
                        "(ISO 8608 letters), realization (0, 1, ...), lane (0, 1, ...), x [m] uniform")
 
 
-@lru_cache(maxsize=8)
+@lru_cache(maxsize=4)
 def _read_realizations_cached(path: str, mtime_ns: int, size: int):
     # mtime and size in the key: a rewritten file is read again; every sample of a study
     # on one bridge reads the same file, so each worker reads it once
@@ -845,14 +845,16 @@ def _read_realizations_cached(path: str, mtime_ns: int, size: int):
     key = "file"  # replaced by the caller's key when re-raised
     try:
         with xr.open_dataset(path) as ds:
-            elevation = ds["elevation"].transpose("road_class", "realization", "lane", "x").values.astype(float)
+            # kept as stored (single precision, half the memory of every worker's cache);
+            # the one realization an event uses is converted to float64
+            elevation = ds["elevation"].transpose("road_class", "realization", "lane", "x").values
             classes = [str(c) for c in ds["road_class"].values]
             x = ds["x"].values.astype(float)
     except (OSError, ValueError, KeyError) as exc:
         raise ScenarioError(key, f"cannot read {path} as a roughness realizations file "
                                  f"({REALIZATIONS_LAYOUT}): {exc}") from None
-    if x.size < 2 or not np.all(np.isfinite(x)) or not np.allclose(np.diff(x), x[1] - x[0],
-                                                                     rtol=1e-9, atol=1e-12):
+    if x.size < 2 or not np.all(np.isfinite(x)) or not x[1] > x[0] or \
+            not np.allclose(np.diff(x), x[1] - x[0], rtol=1e-9, atol=1e-12):
         raise ScenarioError(key, f"{path}: x must be a uniform ascending grid [m]")
     if not np.all(np.isfinite(elevation)):
         raise ScenarioError(key, f"{path}: elevation has non-finite values")
@@ -877,7 +879,7 @@ def read_realizations(path) -> tuple[list[str], np.ndarray, np.ndarray]:
     return _read_realizations_cached(str(p.resolve()), st.st_mtime_ns, st.st_size)
 
 
-def _parse_stored_roughness(spec: Mapping, key: str) -> StoredRoughness:
+def _parse_stored_roughness(spec: Mapping, key: str, base_dir=None) -> StoredRoughness:
     _check_keys(spec, _STORED_ROUGHNESS_KEYS, key)
     for field in ("class", "realization"):
         if field not in spec:
@@ -886,8 +888,9 @@ def _parse_stored_roughness(spec: Mapping, key: str) -> StoredRoughness:
     path = spec["file"]
     if not isinstance(path, (str, os.PathLike)):
         raise ScenarioError(f"{key}.file", f"expected a path, got {_describe(path)}")
-    if not Path(os.fspath(path)).is_file():
-        raise ScenarioError(f"{key}.file", f"no such realizations file: {os.fspath(path)}")
+    path = _resolve(path, base_dir)     # relative to the scenario, as profile files are
+    if not path.is_file():
+        raise ScenarioError(f"{key}.file", f"no such realizations file: {path}")
     try:
         classes, x, elevation = read_realizations(path)
     except ScenarioError as exc:
@@ -900,7 +903,7 @@ def _parse_stored_roughness(spec: Mapping, key: str) -> StoredRoughness:
     if isinstance(r, (bool, np.bool_)) or not isinstance(r, (int, np.integer)) or not 0 <= r < n:
         raise ScenarioError(f"{key}.realization", f"expected an integer in [0, {n - 1}], got {r!r}")
     c = classes.index(cls.strip().upper())
-    return StoredRoughness(os.fspath(path), classes[c], int(r), x, elevation[c, int(r)])
+    return StoredRoughness(os.fspath(path), classes[c], int(r), x, elevation[c, int(r)].astype(float))
 
 
 def _stored_grid(stored: StoredRoughness, a: float, b: float, dx_given, key: str):
@@ -915,8 +918,9 @@ def _stored_grid(stored: StoredRoughness, a: float, b: float, dx_given, key: str
     if a < x[0] - tol or b > x[-1] + tol:
         raise ScenarioError(f"{key}.roughness.file",
                             f"{stored.path} covers x = [{x[0]:g}, {x[-1]:g}] m but this event needs "
-                            f"[{a:g}, {b:g}] m (approach and longest vehicle); write the "
-                            "realizations over a longer road")
+                            f"[{a:g}, {b:g}] m (approach and longest vehicle): a study writes its "
+                            "realizations 30 m beyond the approaches, which fits vehicles up to "
+                            "29 m long (bridgevbi.study.roughness.ROAD_EXTENSION)")
     i0 = max(int(np.searchsorted(x, a + tol, side="right")) - 1, 0)
     i1 = min(int(np.searchsorted(x, b - tol, side="left")), x.size - 1)
     return slice(i0, i1 + 1), dx
@@ -970,7 +974,7 @@ def build_road_profile(road: dict | None, n_lanes: int, x_start: float, x_end: f
     a, b = _span(x_start, x_end)
     spacing = road.get("grid_spacing")
     rkey = f"{key}.roughness"
-    params = _parse_roughness(road.get("roughness"), rkey)
+    params = _parse_roughness(road.get("roughness"), rkey, base_dir)
     stored = params if isinstance(params, StoredRoughness) else None
     if stored is not None:
         if spacing is not None:

@@ -1,16 +1,16 @@
 """The stages of a Monte Carlo DAF study, one function each (the Snakemake scripts call them).
 
-traffic  →  modal  →  roughness  →  events  →  design  →  solve  →  tables, figures
+traffic  →  modal  →  events  →  roughness  →  design  →  solve  →  tables, figures
 
 * :func:`traffic_stage`: one traffic stream per ``traffic`` entry of the study config
   (Monte Carlo sampler), its seed derived from the study seed;
 * :func:`modal_stage`: the modal dataset of each bridge (built-in beam or the user's modal
   file, validated), written as NetCDF; every solve reads it back, so imported and built-in
   bridges go through the same path;
-* :func:`roughness_stage`: the road roughness realizations of each bridge, every road class,
-  written as NetCDF (:mod:`bridgevbi.study.roughness`);
 * :func:`events_stage`: multiple-presence events or platoons cut from each stream for each
   bridge;
+* :func:`roughness_stage`: the road roughness realizations of each bridge, every road class,
+  written as NetCDF (:mod:`bridgevbi.study.roughness`);
 * :func:`design_stage`: the sample design, events × road classes, one scenario per sample
   with its metadata;
 * :func:`solve_stage`: the per-sample coupled solves fanned out by

@@ -138,11 +138,11 @@ def periodogram(elevation: np.ndarray, dx: float) -> tuple[np.ndarray, np.ndarra
 
     .. math::
 
-        \hat G_d(n_k) = \frac{2\,\Delta x}{N} \left|\sum_j r_j\, e^{-2\pi i jk/N}\right|^2,
-        \qquad n_k = \frac{k}{N \Delta x}
+        \hat G_d(n_k) = \frac{2\,\Delta x}{N} \left|\sum_j w_j (r_j - \bar r)\,
+        e^{-2\pi i jk/N}\right|^2, \qquad n_k = \frac{k}{N \Delta x}
 
-    (a Hann window, normalised to unit power, reduces leakage from the strong low
-    frequencies).
+    with the Hann window :math:`w_j`, scaled to :math:`\overline{w^2} = 1` so that the
+    estimate keeps the variance; it reduces the leakage from the strong low frequencies.
 
     Parameters
     ----------

@@ -46,6 +46,7 @@ import hashlib
 import json
 import logging
 import os
+import socket
 import subprocess
 import time
 from pathlib import Path
@@ -168,7 +169,7 @@ def solve_chunk(first: int, scenarios: list, seeds: list, metadata: list, keep: 
     stats = {"simulate_s": float(np.sum(sim_times)),
              "kernel_s": float(np.nansum(samples["solver_wall_time_s"].values)),
              "worker_s": time.perf_counter() - t0, "import_s": import_s,
-             "started": started, "process": os.getpid()}
+             "started": started, "process": f"{socket.gethostname()}:{os.getpid()}"}
     return samples, histories, stats
 
 
@@ -411,7 +412,8 @@ def run_samples(scenarios: list[dict], output_dir, chunk_size: int = 50, n_worke
     share = 1.0 - timing["simulate_s"] / (slots * wall) if computed else float("nan")
     first_task_s, tail_s = _schedule_gaps(spans, ready)
     parts = _overhead_parts(slots, wall, timing, spans, ready, setup_s, cluster_s, stop_s, combine_s,
-                            tail_s) if computed else {}
+                            tail_s, in_process=scheduler_address is None and n_workers == 1
+                            ) if computed else {}
     result.attrs.update({
         "solve_wall_time_s": wall,
         "n_samples_computed": computed,
@@ -467,16 +469,21 @@ OVERHEAD_PARTS = {
     "imbalance": ("dask", "workers done while the last chunks finish"),
     "setup": ("I/O", "request checks, chunk fingerprints, manifest, reading reusable chunks"),
     "encoding": ("I/O", "chunk and history files encoded on the workers"),
-    "writes": ("I/O", "chunk files written by the collecting process"),
+    "writes": ("I/O", "chunk files written by the collecting process: between chunks when it is the "
+                      "only worker; with dask it writes while the workers compute, which costs no "
+                      "worker time (write_time_s has its own time)"),
     "combine": ("I/O", "concatenating the result after the workers are gone"),
     "summaries": ("computation", "peaks and DAFs of each event (summary_variables)"),
     "other": ("dask", "not attributed above (collecting process, scheduler, operating system)"),
 }
 
 
-def _overhead_parts(slots, wall, timing, spans, ready, setup_s, cluster_s, stop_s, combine_s, tail_s):
+def _overhead_parts(slots, wall, timing, spans, ready, setup_s, cluster_s, stop_s, combine_s, tail_s,
+                    in_process=False):
     """Core-seconds of each :data:`OVERHEAD_PARTS` entry; they add up to
-    slots × wall − simulate time."""
+    slots × wall − simulate time.  Workers are told apart by host and process id and their
+    spans compared by wall clock, so on a cluster of several hosts with unsynchronised
+    clocks dispatch and imbalance are approximate."""
     by = {}
     for proc, start, end in spans:
         by.setdefault(proc, []).append((start, end))
@@ -485,6 +492,8 @@ def _overhead_parts(slots, wall, timing, spans, ready, setup_s, cluster_s, stop_
         runs.sort()
         dispatch += max(runs[0][0] - ready, 0.0) + sum(max(b[0] - a[1], 0.0) for a, b in zip(runs, runs[1:]))
     dispatch += max(slots - len(by), 0) * max(wall - setup_s - cluster_s - stop_s - combine_s, 0.0)
+    writes = timing["write_s"] if in_process else 0.0
+    dispatch = max(dispatch - writes, 0.0)   # in-process, the writes fall between chunks
     parts = {
         "cluster": slots * (cluster_s + stop_s),
         "dispatch": dispatch,
@@ -492,7 +501,7 @@ def _overhead_parts(slots, wall, timing, spans, ready, setup_s, cluster_s, stop_
         "imbalance": tail_s if np.isfinite(tail_s) else 0.0,
         "setup": slots * setup_s,
         "encoding": timing["encode_s"],
-        "writes": timing["write_s"],
+        "writes": writes,
         "combine": slots * combine_s,
         "summaries": timing["worker_s"] - timing["simulate_s"] - timing["import_s"] - timing["encode_s"],
     }
