@@ -179,3 +179,26 @@ def test_lint_and_default_dry_run():
     assert proc.returncode == 0, proc.stdout[-2000:]
     proc = run("-n", "--cores", "2", "--quiet")
     assert proc.returncode == 0, proc.stderr[-2000:]
+
+
+def test_bad_input_found_by_a_stage_is_one_line_naming_the_key(tmp_path):
+    """Input the schema cannot judge (a stream of 13 vehicles cut into platoons of 100)
+    stops the run in the events stage with one line naming the key, in the stage's log
+    and on stderr, no traceback, and no events file."""
+    cfg = yaml.safe_load(TINY.read_text())
+    cfg["study"] = "ci_tiny_bad_stage"
+    cfg["traffic"][1]["events"] = {"method": "platoon", "vehicles_per_event": 100}
+    path = tmp_path / "bad_stage.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    results = ROOT / "results" / "ci_tiny_bad_stage"
+    try:
+        proc = run("--cores", "1", "--configfile", str(path), "--quiet")
+        out = proc.stdout + proc.stderr
+        assert proc.returncode != 0
+        assert "error: traffic[dense].events.vehicles_per_event" in out, out[-3000:]
+        assert "Traceback" not in out, out[-3000:]
+        log = (results / "logs" / "events" / "span15_dense.log").read_text()
+        assert "a platoon needs 100 vehicles" in log
+        assert not (results / "events" / "span15" / "dense.parquet").exists()
+    finally:
+        shutil.rmtree(results, ignore_errors=True)

@@ -3,8 +3,9 @@
 import json
 import logging
 
-from bridgevbi.study.pipeline import modal_stage
+from bridgevbi.study.pipeline import modal_stage, stage_errors
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(asctime)s %(message)s")  # noqa: F821
-path = modal_stage(json.loads(snakemake.params.bridge), snakemake.output[0])  # noqa: F821
+with stage_errors(snakemake.log[0]):  # noqa: F821
+    path = modal_stage(json.loads(snakemake.params.bridge), snakemake.output[0])  # noqa: F821
 logging.info("wrote %s", path)

@@ -28,12 +28,37 @@ root; either way the results do not depend on the number of workers or chunks.
 from __future__ import annotations
 
 import json
+import sys
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
 
 from bridgevbi.errors import ScenarioError
 from bridgevbi.io import write_netcdf_atomic, write_text_atomic
+
+
+@contextmanager
+def stage_errors(log_path=None):
+    """Report bad input of a stage in one line instead of a traceback.
+
+    A :class:`bridgevbi.ScenarioError` (it names the key and what was expected) or a
+    :class:`bridgevbi.study.runner.SampleError` (it names the sample) raised inside the
+    block is written to the stage's log file and to standard error as ``error: ...``, and
+    the process exits with status 1, so Snakemake marks the job failed and removes its
+    outputs.  Other exceptions are bugs and keep their traceback.
+    """
+    from bridgevbi.study.runner import SampleError
+
+    try:
+        yield
+    except (ScenarioError, SampleError) as exc:
+        line = f"error: {exc}"
+        if log_path is not None:
+            with open(log_path, "a", encoding="utf-8") as fh:
+                fh.write(line + "\n")
+        print(line, file=sys.stderr)
+        raise SystemExit(1) from None
 
 
 def _roots(seed: int):
