@@ -213,13 +213,11 @@ def design_stage(config: dict, events: dict, summaries: dict, modal: dict, outpu
 
     import xarray as xr
 
-    from bridgevbi.study.roughness import realization_spawn_key
-
     scenarios, metadata, keep = [], [], []
     per = int(config["events_per_bridge"])
     classes = list(config["road_classes"])
     n_streams = len(config["traffic"])
-    for b, bridge in enumerate(config["bridges"]):
+    for bridge in config["bridges"]:
         name = bridge["name"]
         surfaces = None
         if roughness is not None:
@@ -227,6 +225,7 @@ def design_stage(config: dict, events: dict, summaries: dict, modal: dict, outpu
             with xr.open_dataset(surfaces) as rds:
                 n_real = rds.sizes["realization"]
                 file_classes = [str(c) for c in rds["road_class"].values]
+                seed_keys = rds["seed_spawn_key"].values.astype(str)   # (road_class, realization)
             missing = [c for c in classes if c not in file_classes]
             if missing:
                 raise ScenarioError("road_classes", f"{surfaces} has no realizations of class(es) {missing}")
@@ -238,6 +237,7 @@ def design_stage(config: dict, events: dict, summaries: dict, modal: dict, outpu
         first_of_bridge = len(scenarios)
         for t, traffic in enumerate(config["traffic"]):
             tname = traffic["name"]
+            stream_seed = traffic_seed(config["seed"], t, n_streams)
             vehicles = read_frame(events[(name, tname)])
             summary = read_frame(summaries[(name, tname)]).set_index("event_id")
             ids = sorted(vehicles["event_id"].unique())[:per]
@@ -256,15 +256,14 @@ def design_stage(config: dict, events: dict, summaries: dict, modal: dict, outpu
                         realization = (event_offset + k) % n_real
                         sc["road"]["roughness"] = {"file": surfaces, "class": road_class,
                                                    "realization": realization}
-                        spawn_key = ",".join(str(v) for v in realization_spawn_key(
-                            b, road_class, realization))
+                        spawn_key = str(seed_keys[file_classes.index(road_class), realization])
                     scenarios.append(sc)
                     metadata.append({
                         "bridge": name, "traffic": tname, "event_id": int(eid),
                         "event_type": str(summary.loc[eid, "event_type"]),
                         "road_class": road_class,
                         "speed_kmh": float(3.6 * rows["speed_mps"].mean()),
-                        "traffic_seed": traffic_seed(config["seed"], t, n_streams),
+                        "traffic_seed": stream_seed,
                         "roughness_realization": int(realization),
                         "roughness_seed_spawn_key": spawn_key,
                     })
