@@ -48,9 +48,10 @@ def test_layout_and_seed_rule(surfaces):
 
 def test_spectrum_and_variance_follow_the_class():
     """40 realizations x 2 lanes of class B over 1000 m: in the band 0.05-5 cycles/m the
-    mean periodogram is within 15 % of G_d(n) = G_d(n0)(n/n0)^-2 in every octave (about
-    5 000 periodogram ordinates per octave at 1 cycle/m, fewer at 0.05: their averages
-    scatter by well under 15 %), and the variance within 6 % of the band integral
+    mean periodogram is within 15 % of G_d(n) = G_d(n0)(n/n0)^-2 in every octave (80
+    profiles x 1000 ordinates in the octave from 1 cycle/m, 80 x 50 = 4000 in the one
+    from 0.05: their averages scatter by well under 15 %), and the variance within 6 % of
+    the band integral
     G_d(n0) n0^2 (1/n_l - 1/n_u): the variance over 1000 m of one profile scatters by
     15 % (a few long wavelengths carry most of it), the mean of 80 by 1.6 %, so 6 % is
     3.5 standard deviations (the generator's own discretisation error is about 1 %)."""

@@ -110,8 +110,6 @@ def roughness_stage(config: dict, bridge_name: str, modal_path, output, summarie
     own surface), one profile per lane of the study's traffic, over the deck, the
     approaches (``lead_in_length``) and a margin.
     """
-    import xarray as xr
-
     from bridgevbi.study.roughness import realizations, road_extent
 
     names = [b["name"] for b in config["bridges"]]
@@ -124,10 +122,8 @@ def roughness_stage(config: dict, bridge_name: str, modal_path, output, summarie
         per = int(config["events_per_bridge"])
         n = max(1, sum(min(per, len(read_frame(p))) for p in summaries)) if summaries else \
             per * len(config["traffic"])
-    with xr.open_dataset(modal_path) as ds:
-        x = ds["x"].values
     ds = realizations(config["seed"], names.index(bridge_name), config["road_classes"], int(n),
-                      study_lanes(config), *road_extent(x[0], x[-1], config["lead_in_length"]))
+                      study_lanes(config), *road_extent(*deck_extent(modal_path), config["lead_in_length"]))
     ds.attrs["bridge_name"] = bridge_name
     return write_netcdf_atomic(ds, output)
 
@@ -142,13 +138,19 @@ def study_lanes(config: dict) -> int:
     return highest + 1
 
 
-def deck_length(modal_path) -> float:
-    """Deck length [m] of a modal dataset (first to last station)."""
+def deck_extent(modal_path) -> tuple[float, float]:
+    """First and last station [m] of a modal dataset: the ends of the deck."""
     import xarray as xr
 
     with xr.open_dataset(modal_path) as ds:
         x = ds["x"].values
-    return float(x[-1] - x[0])
+    return float(x[0]), float(x[-1])
+
+
+def deck_length(modal_path) -> float:
+    """Deck length [m] of a modal dataset (first to last station)."""
+    start, end = deck_extent(modal_path)
+    return end - start
 
 
 def events_stage(traffic_path, modal_path, output, summary_output, lead_in_length=50.0,

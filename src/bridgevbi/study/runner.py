@@ -24,8 +24,8 @@ Resumability
     in the same folder are never mixed in.
 Low overhead
     One dask task per chunk, not per sample; workers return their chunk already encoded
-    as NetCDF bytes and the calling process only writes them (and reads them back for the
-    final result) while the workers go on.  With ``n_workers == 1`` and no scheduler,
+    as NetCDF bytes, with the Dataset those bytes decode to, and the calling process only
+    writes the bytes (and keeps the Dataset for the final result) while the workers go on.  With ``n_workers == 1`` and no scheduler,
     everything runs in-process without dask.
 
 A script that calls :func:`run_samples` with ``n_workers > 1`` should guard its top level
@@ -484,12 +484,9 @@ def _overhead_parts(slots, wall, timing, spans, ready, setup_s, cluster_s, stop_
     slots × wall − simulate time.  Workers are told apart by host and process id and their
     spans compared by wall clock, so on a cluster of several hosts with unsynchronised
     clocks dispatch and imbalance are approximate."""
-    by = {}
-    for proc, start, end in spans:
-        by.setdefault(proc, []).append((start, end))
+    by = _runs_by_worker(spans)
     dispatch = 0.0
     for runs in by.values():
-        runs.sort()
         dispatch += max(runs[0][0] - ready, 0.0) + sum(max(b[0] - a[1], 0.0) for a, b in zip(runs, runs[1:]))
     dispatch += max(slots - len(by), 0) * max(wall - setup_s - cluster_s - stop_s - combine_s, 0.0)
     writes = timing["write_s"] if in_process else 0.0
@@ -553,9 +550,9 @@ def _deck_length(bridge: dict) -> float:
 
 @functools.lru_cache(maxsize=16)
 def _modal_deck_length(path: str) -> float:
-    with xr.open_dataset(path) as ds:
-        x = ds["x"].values
-    return float(x[-1] - x[0])
+    from bridgevbi.study.pipeline import deck_length
+
+    return deck_length(path)
 
 
 def _schedule_gaps(spans, ready) -> tuple[float, float]:
@@ -565,11 +562,16 @@ def _schedule_gaps(spans, ready) -> tuple[float, float]:
     if not spans:
         return float("nan"), float("nan")
     first = min(s for _, s, _ in spans) - ready
-    last = {}
-    for proc, _, end in spans:
-        last[proc] = max(last.get(proc, end), end)
-    end = max(last.values())
-    return max(first, 0.0), float(sum(end - e for e in last.values()))
+    last = [max(e for _, e in runs) for runs in _runs_by_worker(spans).values()]
+    return max(first, 0.0), float(sum(max(last) - e for e in last))
+
+
+def _runs_by_worker(spans) -> dict:
+    """``{worker: [(start, end), ...]}`` of the chunks each worker solved, in time order."""
+    by = {}
+    for proc, start, end in spans:
+        by.setdefault(proc, []).append((start, end))
+    return {proc: sorted(runs) for proc, runs in by.items()}
 
 
 def _check_request(scenarios, metadata, keep_histories, chunk_size, n_workers):
