@@ -24,8 +24,12 @@ import numpy as np
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
-from bridgevbi.traffic.automaton import (automaton_config, random_ring,  # noqa: E402
-                                         run_ring, simulate_automaton)
+from bridgevbi.traffic.automaton import (  # noqa: E402
+    automaton_config,
+    random_ring,
+    run_ring,
+    simulate_automaton,
+)
 from bridgevbi.traffic.smoothing import smooth_lane  # noqa: E402
 
 DAY = 86_400

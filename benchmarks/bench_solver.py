@@ -18,7 +18,7 @@ import numpy as np
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 from bridgevbi.simulation import prepare  # noqa: E402
-from bridgevbi.solvers import SOLVERS  # noqa: E402
+from bridgevbi.solve.solvers import SOLVERS  # noqa: E402
 
 THREE_SPAN = {"spans": [40.0, 40.0, 40.0], "flexural_rigidity": 1.5e11, "mass_per_length": 2.4e4,
               "damping_ratio": 0.02}
@@ -38,7 +38,7 @@ def timed(scenario, repeat=3, **solver_kwargs):
 
 def vehicles_on_deck(event):
     p = event.problem
-    from bridgevbi.recovery import contact_positions
+    from bridgevbi.solve.recovery import contact_positions
 
     pos = contact_positions(p.front_position, p.direction, p.contact_offset, p.con_ptr)
     on = (pos >= event.bridge.start) & (pos <= event.bridge.end)
@@ -96,7 +96,7 @@ def case_tvdum():
     lines = [f"TVDUM case: 3 x 40 m, 50 modes, 100 vehicles (M1-M7), dt 0.01 s, {event.problem.n_steps} steps, "
              f"{n_on.max()} vehicles on the deck at most ({n_on[n_on > 0].mean():.1f} on average while occupied)",
              f"  coupled (TVDUM):            {us:8.2f} us/step, 1 solve per step"]
-    from bridgevbi.bridge import ModalBridge  # noqa: F401
+    from bridgevbi.bridge.modal import ModalBridge  # noqa: F401
     phi = event.bridge.shape_at(0, np.array([60.0]))[0]
     w_ref = ref.q @ phi
     for tol_mm in (0.05, 0.15, 0.30):

@@ -15,14 +15,15 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
-import bridgevbi  # noqa: E402
-from bridgevbi.beam import beam_modal_model  # noqa: E402
 from references import (  # noqa: E402
     continuous_beam_frequencies,
     fryba_moving_force_displacement,
     influence_line_pycba,
     sprung_mass_on_beam,
 )
+
+import bridgevbi  # noqa: E402
+from bridgevbi.bridge.beam import beam_modal_model  # noqa: E402
 
 L, EI, M = 25.0, 2.87e9 * 2.9, 2303.0
 

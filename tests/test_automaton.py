@@ -21,9 +21,15 @@ import numpy as np
 import pytest
 
 from bridgevbi.errors import ScenarioError
-from bridgevbi.traffic.automaton import (RingState, automaton_config, class_counts,
-                                         fundamental_diagram, random_ring, run_ring,
-                                         simulate_automaton)
+from bridgevbi.traffic.automaton import (
+    RingState,
+    automaton_config,
+    class_counts,
+    fundamental_diagram,
+    random_ring,
+    run_ring,
+    simulate_automaton,
+)
 
 EXACT = 1e-12
 

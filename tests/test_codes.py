@@ -19,7 +19,6 @@ from bridgevbi.study.codes import (
     simply_supported_fundamental_frequency,
 )
 
-
 # ----------------------------------------------------------------------------- AASHTO LRFD
 
 @pytest.mark.parametrize("limit_state, component, expected", [
@@ -190,7 +189,7 @@ def test_simply_supported_frequency_by_hand():
 
 
 def test_simply_supported_frequency_matches_beam_model():
-    from bridgevbi.beam import beam_modal_model
+    from bridgevbi.bridge.beam import beam_modal_model
 
     model = beam_modal_model([25.0], 8e9, 6000.0, n_modes=1, influence_lines=False)
     assert model.frequency[0] == pytest.approx(

@@ -5,8 +5,6 @@ Each test names its reference and justifies its tolerance.
 
 import numpy as np
 import pytest
-
-import bridgevbi
 from references import (
     continuous_beam_frequencies,
     fryba_moving_force_displacement,
@@ -14,7 +12,9 @@ from references import (
     influence_line_pycba,
     sprung_mass_on_beam,
 )
-from bridgevbi.beam import beam_modal_model
+
+import bridgevbi
+from bridgevbi.bridge.beam import beam_modal_model
 
 # Yang & Yau (1997) sprung-mass case
 L_YY = 25.0
@@ -258,8 +258,8 @@ def test_energy_conserved_in_undamped_free_vibration():
     sc = beam_scenario(veh, modes=6, time_step=2e-3, duration=6.0)
     sc["bridge"]["damping_ratio"] = 0.0
     from bridgevbi.simulation import prepare
-    from bridgevbi.solvers import solve_coupled
-    from bridgevbi.vehicles import quarter_car
+    from bridgevbi.solve.solvers import solve_coupled
+    from bridgevbi.vehicles.builders import quarter_car
 
     event = prepare(sc)
     res = solve_coupled(event.problem, event.models)

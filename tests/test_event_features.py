@@ -6,7 +6,7 @@ import xarray as xr
 
 import bridgevbi
 from bridgevbi import ScenarioError
-from bridgevbi.beam import beam_modal_model
+from bridgevbi.bridge.beam import beam_modal_model
 from bridgevbi.io import write_netcdf_atomic
 
 QC = {"sprung_mass": 6000.0, "unsprung_mass": 600.0, "suspension_stiffness": 6e5,

@@ -8,10 +8,10 @@ import pytest
 
 import bridgevbi
 from bridgevbi import ScenarioError
-from bridgevbi.database import load_vehicle_database
 from bridgevbi.traffic import sampler
 from bridgevbi.traffic.events import cut_events, event_statistics, events_to_scenarios
 from bridgevbi.traffic.table import make_table
+from bridgevbi.vehicles.database import load_vehicle_database
 
 DB = load_vehicle_database()
 L_BRIDGE = 40.0

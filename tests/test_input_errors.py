@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 import yaml
 
+from bridgevbi.config.loading import load_scenario
 from bridgevbi.errors import ScenarioError
-from bridgevbi.scenario import load_scenario
 from bridgevbi.study.config import check_study_config, load_study_schema
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -204,7 +204,7 @@ def test_unstable_newmark_never_returns_numbers():
                 "solver": {"time_step": 0.005, "newmark": {"beta": 0.01}}}
     with pytest.raises(ScenarioError, match="solver.newmark.beta"):
         bridgevbi.simulate(scenario)
-    from bridgevbi import checks
+    from bridgevbi.solve import checks
 
     real = checks.check_newmark_stability
     try:
@@ -221,7 +221,7 @@ def test_memory_is_estimated_before_allocating(monkeypatch):
     than half of the machine's memory is refused with the estimate. (A machine of 2 MB is
     pretended, so that an ordinary event is too big for it.) Far longer runs stop at the
     step cap, naming what makes them long: approaches of 1e5 m here."""
-    from bridgevbi import checks
+    from bridgevbi.solve import checks
 
     monkeypatch.setattr(checks, "machine_memory", lambda: 2e6)
     with pytest.raises(ScenarioError) as err:
@@ -432,7 +432,7 @@ def test_study_defaults_fill_only_a_built_in_beam():
 def test_station_off_an_imported_deck_stops_the_modal_stage(tmp_path):
     """An imported model's deck is known once the file is read: the modal stage refuses a
     station beyond it, naming the study key, before any solve."""
-    from bridgevbi.beam import beam_modal_model
+    from bridgevbi.bridge.beam import beam_modal_model
     from bridgevbi.io import write_netcdf_atomic
     from bridgevbi.study.pipeline import modal_stage
 
@@ -461,7 +461,7 @@ def test_no_daf_where_the_static_effect_is_round_off():
 
 
 def _modal_file(tmp_path, change=None):
-    from bridgevbi.beam import beam_modal_model
+    from bridgevbi.bridge.beam import beam_modal_model
     from bridgevbi.io import write_netcdf_atomic
 
     ds = beam_modal_model([20.0], 5e9, 4000.0, n_modes=4).to_dataset()
@@ -571,7 +571,7 @@ def test_csv_frequency_table_errors_name_that_file(tmp_path):
     vehicle in a lane the model lacks names that vehicle."""
     import pandas as pd
 
-    from bridgevbi.beam import beam_modal_model
+    from bridgevbi.bridge.beam import beam_modal_model
 
     ds = beam_modal_model([20.0], 5e9, 4000.0, n_modes=3).to_dataset()
     pd.DataFrame({"x": ds.x.values, **{f"mode_{i + 1}": ds.mode_shape.values[0, :, i] for i in range(3)}}
@@ -659,8 +659,8 @@ def test_a_wheelbase_longer_than_any_road_vehicle_warns():
                               "parameters": {"axle_loads": [1e5, 1e5], "axle_spacings": [40.0]}}]}
     _, caught = _warnings(scenario)
     assert any(w.startswith("vehicles[0].parameters: the front to rear axle distance is 40 m") for w in caught)
-    from bridgevbi.checks import PLAUSIBLE
-    from bridgevbi.database import load_vehicle_database, vehicle_from_database
+    from bridgevbi.solve.checks import PLAUSIBLE
+    from bridgevbi.vehicles.database import load_vehicle_database, vehicle_from_database
 
     longest = max(vehicle_from_database(v).length for v in load_vehicle_database())
     assert longest < PLAUSIBLE["wheelbase"][1]          # no database vehicle warns

@@ -6,11 +6,11 @@ import re
 import subprocess
 import sys
 import sysconfig
-import tomllib
 from importlib import metadata
 from pathlib import Path
 
 import pytest
+import tomllib
 from packaging.requirements import Requirement
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -74,7 +74,7 @@ def test_wheel_installed_outside_the_checkout_runs_a_database_vehicle(tmp_path):
         "solver: {method: moving_force, time_step: 0.01}\n")
     env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "BRIDGEVBI_VEHICLE_DATABASE")}
     env["PYTHONPATH"] = sysconfig.get_paths()["purelib"]
-    where = subprocess.run([str(python), "-c", "import bridgevbi, bridgevbi.database as d; "
+    where = subprocess.run([str(python), "-c", "import bridgevbi, bridgevbi.vehicles.database as d; "
                             "print(bridgevbi.__file__); print(d.default_database_path())"],
                            cwd=work, env=env, capture_output=True, text=True, timeout=120)
     assert where.returncode == 0, where.stderr

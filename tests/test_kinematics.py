@@ -4,7 +4,7 @@ bisection (the general method, also used for trajectories)."""
 import numpy as np
 import pytest
 
-from bridgevbi.kinematics import VehicleKinematics, _searched_exit, exit_time
+from bridgevbi.vehicles.kinematics import VehicleKinematics, _searched_exit, exit_time
 
 DECK = (0.0, 40.0)
 

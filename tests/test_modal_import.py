@@ -13,11 +13,11 @@ import pytest
 
 import bridgevbi
 from bridgevbi import ScenarioError
-from bridgevbi.beam import beam_modal_model
-from bridgevbi.bridge import (ModalModelWarning, from_dataset, orthonormality_residual,
-                              rayleigh_coefficients, rayleigh_damping_ratios)
+from bridgevbi.bridge.beam import beam_modal_model
+from bridgevbi.bridge.damping import rayleigh_coefficients, rayleigh_damping_ratios
+from bridgevbi.bridge.modal_import import from_dataset, load_modal_file
+from bridgevbi.bridge.normalisation import ModalModelWarning, orthonormality_residual
 from bridgevbi.io import write_netcdf_atomic
-from bridgevbi.modal_io import load_modal_file
 
 EI, M = 5e10, 1.2e4
 
@@ -313,7 +313,7 @@ def test_rayleigh_damping_of_beam_and_modal_file(two_span):
     beam = two_span["beam"]
     f1, f4 = beam.frequency[0], beam.frequency[3]
     spec = {"frequencies": [float(f1), float(f4)], "ratios": [0.01, 0.04]}
-    from bridgevbi.simulation import build_bridge
+    from bridgevbi.bridge.build import build_bridge
 
     built, _ = build_bridge({"spans": [30.0, 30.0], "flexural_rigidity": EI, "mass_per_length": M,
                              "modes": 8, "rayleigh_damping": spec}, ".", 1, [12.0, 15.0, 45.0, 48.0])

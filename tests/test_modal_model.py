@@ -3,14 +3,17 @@
 import numpy as np
 import pandas as pd
 import pytest
+from references import fryba_moving_force_displacement
 
 import bridgevbi
 from bridgevbi import ScenarioError
-from bridgevbi.beam import beam_modal_model
-from bridgevbi.bridge import from_dataset
+from bridgevbi.bridge.beam import beam_modal_model
+from bridgevbi.bridge.modal_import import (
+    from_dataset,
+    load_modal_file,
+    validate_modal_arrays,
+)
 from bridgevbi.io import write_netcdf_atomic
-from bridgevbi.modal_io import load_modal_file, validate_modal_arrays
-from references import fryba_moving_force_displacement
 
 L, EI, M = 20.0, 5e9, 4000.0
 

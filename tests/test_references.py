@@ -6,10 +6,6 @@ second, independent numerical method.  Nothing here imports ``bridgevbi``.
 
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
-from scipy.linalg import eigh
-from scipy.optimize import brentq
-
 from references import (
     GRAVITY,
     continuous_beam_frequencies,
@@ -21,6 +17,9 @@ from references import (
     sprung_mass_on_beam,
     static_midspan_deflection_point_load,
 )
+from scipy.integrate import solve_ivp
+from scipy.linalg import eigh
+from scipy.optimize import brentq
 
 # Yang & Yau (1997) benchmark beam / vehicle
 YY = dict(

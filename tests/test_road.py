@@ -14,16 +14,15 @@ import pytest
 from scipy import signal
 
 from bridgevbi.errors import ScenarioError
-from bridgevbi.road import (
+from bridgevbi.road.features import feature_elevation
+from bridgevbi.road.iso8608 import (
     ISO8608_CLASSES,
     REFERENCE_SPATIAL_FREQUENCY,
-    RoadProfile,
-    build_road_profile,
-    feature_elevation,
     generate_roughness,
     iso8608_psd,
     roughness_components,
 )
+from bridgevbi.road.profile import RoadProfile, build_road_profile
 
 # Float64 arithmetic on O(1) quantities: anything beyond a few ulps is a formula error.
 EXACT = 1e-12

@@ -21,16 +21,15 @@ What is checked, and to what tolerance:
 from __future__ import annotations
 
 import numpy as np
-
 import pytest
 from scipy.interpolate import PchipInterpolator
 
+from bridgevbi.config.loading import load_scenario
 from bridgevbi.errors import ScenarioError
-from bridgevbi.kinematics import kinematics_from_spec
-from bridgevbi.scenario import load_scenario
 from bridgevbi.traffic.automaton import simulate_automaton
-from bridgevbi.traffic.smoothing import (output_grid, smooth_lane, smooth_trajectory,
-                                         trajectories_to_vehicles)
+from bridgevbi.traffic.smoothing import output_grid, smooth_lane, smooth_trajectory
+from bridgevbi.traffic.vehicles import trajectories_to_vehicles
+from bridgevbi.vehicles.kinematics import kinematics_from_spec
 
 A_MAX, D_MAX, JERK, DT = 3.0, 6.0, 3.0, 0.1
 PCHIP_TOL = 0.06

@@ -13,13 +13,24 @@ import xarray as xr
 from matplotlib.collections import PathCollection
 from matplotlib.figure import Figure
 from matplotlib.patches import Rectangle
-
-from bridgevbi.study.figures import (figure_caption, plot_convergence, plot_daf_by_road_class, plot_daf_vs_speed,
-                                     plot_daf_vs_weight, plot_dynamic_increment, plot_roughness_psd,
-                                     plot_solve_time, plot_time_history, representative_samples,
-                                     resimulate_sample, vehicle_deck_times, write_caption)
-from bridgevbi.study.tables import running_statistics
 from test_study_tables import synthetic_samples
+
+from bridgevbi.study.figures import (
+    figure_caption,
+    plot_convergence,
+    plot_daf_by_road_class,
+    plot_daf_vs_speed,
+    plot_daf_vs_weight,
+    plot_dynamic_increment,
+    plot_roughness_psd,
+    plot_solve_time,
+    plot_time_history,
+    representative_samples,
+    resimulate_sample,
+    vehicle_deck_times,
+    write_caption,
+)
+from bridgevbi.study.tables import running_statistics
 
 
 @pytest.fixture(scope="module")

@@ -6,7 +6,12 @@ import pytest
 import xarray as xr
 
 from bridgevbi import ScenarioError
-from bridgevbi.study.pipeline import modal_stage, roughness_stage, stage_errors, study_lanes
+from bridgevbi.study.pipeline import (
+    modal_stage,
+    roughness_stage,
+    stage_errors,
+    study_lanes,
+)
 from bridgevbi.study.roughness import realizations
 from bridgevbi.traffic.table import write_frame
 

@@ -9,7 +9,8 @@ import xarray as xr
 import bridgevbi
 from bridgevbi import ScenarioError
 from bridgevbi.io import write_netcdf_atomic
-from bridgevbi.road import ISO8608_CLASSES, build_road_profile
+from bridgevbi.road.iso8608 import ISO8608_CLASSES
+from bridgevbi.road.profile import build_road_profile
 from bridgevbi.study.roughness import class_psd, periodogram, realizations, road_extent
 
 SEED = 4242

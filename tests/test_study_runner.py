@@ -14,8 +14,15 @@ import xarray as xr
 
 import bridgevbi
 from bridgevbi.io import write_netcdf_atomic
-from bridgevbi.study import (SampleError, combine_chunks, combine_histories, run_samples, sample_seeds,
-                             select_time_history, summarize_event)
+from bridgevbi.study import (
+    SampleError,
+    combine_chunks,
+    combine_histories,
+    run_samples,
+    sample_seeds,
+    select_time_history,
+    summarize_event,
+)
 
 SEED = 20240611
 N = 7

@@ -14,11 +14,22 @@ from scipy import stats
 
 from bridgevbi import ScenarioError
 from bridgevbi.study.codes import CODE_PROVISIONS, jtg_d60_daf
-from bridgevbi.study.tables import (code_comparison, daf_frame, daf_summary, format_number, governing_stations,
-                                    headline_markdown, headline_table, markdown_table, multiple_presence,
-                                    order_statistic_min_samples, quantile_interval, running_statistics,
-                                    speed_band_labels,
-                                    write_table)
+from bridgevbi.study.tables import (
+    code_comparison,
+    daf_frame,
+    daf_summary,
+    format_number,
+    governing_stations,
+    headline_markdown,
+    headline_table,
+    markdown_table,
+    multiple_presence,
+    order_statistic_min_samples,
+    quantile_interval,
+    running_statistics,
+    speed_band_labels,
+    write_table,
+)
 
 EVENT_TYPES = ["single", "following", "side_by_side", "opposing"]
 

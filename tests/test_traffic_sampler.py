@@ -15,8 +15,8 @@ import pytest
 import scipy.stats as st
 
 from bridgevbi import ScenarioError
-from bridgevbi.database import load_vehicle_database, vehicle_from_database
 from bridgevbi.traffic.sampler import lightest_weight_kN, sample_traffic
+from bridgevbi.vehicles.database import load_vehicle_database, vehicle_from_database
 
 CLASSES = ["M1", "M2", "M3", "M4", "M5", "M6", "M7"]
 DB = load_vehicle_database()

@@ -9,11 +9,22 @@ import pandas as pd
 import pytest
 
 from bridgevbi import ScenarioError
-from bridgevbi.database import load_vehicle_database, vehicle_from_database
-from bridgevbi.simulation import build_vehicle
 from bridgevbi.traffic import sampler
-from bridgevbi.traffic.table import (COLUMNS, make_table, read_frame, read_table, table_to_vehicles,
-                                     validate_table, write_frame, write_table)
+from bridgevbi.traffic.table import (
+    COLUMNS,
+    make_table,
+    read_frame,
+    read_table,
+    validate_table,
+    write_frame,
+    write_table,
+)
+from bridgevbi.traffic.vehicles import table_to_vehicles
+from bridgevbi.vehicles.database import (
+    build_vehicle,
+    load_vehicle_database,
+    vehicle_from_database,
+)
 
 DB = load_vehicle_database()
 

@@ -19,8 +19,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from bridgevbi.database import default_database_path, load_vehicle_database, vehicle_from_database
-from bridgevbi.vehicles import GRAVITY, MODEL_BUILDERS, VehicleModel, characteristic_frequencies
+from bridgevbi.vehicles.builders import MODEL_BUILDERS
+from bridgevbi.vehicles.database import (
+    default_database_path,
+    load_vehicle_database,
+    vehicle_from_database,
+)
+from bridgevbi.vehicles.model import GRAVITY, VehicleModel, characteristic_frequencies
 
 G = 9.81
 

@@ -4,15 +4,14 @@ import numpy as np
 import pytest
 
 from bridgevbi import ScenarioError
-from bridgevbi.vehicles import (
-    GRAVITY,
-    characteristic_frequencies,
+from bridgevbi.vehicles.builders import (
     moving_force,
     quarter_car,
     rigid_truck,
     sprung_mass,
     tractor_semitrailer,
 )
+from bridgevbi.vehicles.model import GRAVITY, characteristic_frequencies
 
 
 def test_quarter_car_frequencies_closed_form():

@@ -7,9 +7,9 @@ import sys
 import numpy as np
 
 import bridgevbi
-from bridgevbi import solvers
-from bridgevbi.beam import beam_modal_model
+from bridgevbi.bridge.beam import beam_modal_model
 from bridgevbi.io import write_netcdf_atomic
+from bridgevbi.solve import solvers
 from bridgevbi.warmup import warm_up
 
 QUARTER_CAR = {"sprung_mass": 9000.0, "unsprung_mass": 1000.0, "suspension_stiffness": 4.0e5,

@@ -6,9 +6,10 @@ import numpy as np
 import pytest
 
 from bridgevbi import ScenarioError
-from bridgevbi.simulation import build_vehicle
-from bridgevbi.traffic.table import table_to_vehicles, validate_table
+from bridgevbi.traffic.table import validate_table
+from bridgevbi.traffic.vehicles import table_to_vehicles
 from bridgevbi.traffic.wim import read_wim_csv
+from bridgevbi.vehicles.database import build_vehicle
 
 HEADER = "timestamp,lane,direction,speed,axle_spacings,axle_loads,site\n"
 
@@ -206,7 +207,12 @@ def test_wim_stream_through_the_traffic_events_and_design_stages(tmp_path):
     traffic_seed -1 and the min/mean loaded fraction of its vehicles."""
     import logging
 
-    from bridgevbi.study.pipeline import design_stage, events_stage, modal_stage, traffic_stage
+    from bridgevbi.study.pipeline import (
+        design_stage,
+        events_stage,
+        modal_stage,
+        traffic_stage,
+    )
     from bridgevbi.study.summary import summary_variables
     from bridgevbi.traffic.table import read_frame, read_table
 

@@ -45,8 +45,8 @@ def _simulate(args) -> int:
 
 
 def _vehicles(args) -> int:
-    from bridgevbi.database import load_vehicle_database, vehicle_from_database
-    from bridgevbi.vehicles import characteristic_frequencies
+    from bridgevbi.vehicles.database import load_vehicle_database, vehicle_from_database
+    from bridgevbi.vehicles.model import characteristic_frequencies
 
     for vid, entry in load_vehicle_database(args.database).items():
         model = vehicle_from_database(vid, path=args.database)
@@ -59,7 +59,7 @@ def _vehicles(args) -> int:
 
 
 def _load_config(path):
-    from bridgevbi.scenario import read_yaml_checked
+    from bridgevbi.config.loading import read_yaml_checked
 
     data = read_yaml_checked(path, "config")
     if not isinstance(data, dict):

@@ -12,103 +12,32 @@ from __future__ import annotations
 
 import json
 from dataclasses import dataclass
-from functools import lru_cache
 
 import numpy as np
 import xarray as xr
 
-import bridgevbi
-from bridgevbi import checks
-from bridgevbi.beam import beam_modal_model
-from bridgevbi.bridge import ModalBridge, with_rayleigh_damping
-from bridgevbi.database import vehicle_from_database
+from bridgevbi._version import __version__
+from bridgevbi.bridge.build import build_bridge
+from bridgevbi.bridge.modal import ModalBridge
+from bridgevbi.config.loading import load_scenario
 from bridgevbi.errors import ScenarioError, warn_input
-from bridgevbi.kinematics import activity, exit_time, kinematics_from_spec
-from bridgevbi.modal_io import load_modal_file
-from bridgevbi.newmark import NewmarkParameters
-from bridgevbi.recovery import NEGLIGIBLE_STATIC, bridge_responses, contact_positions, dynamic_amplification
-from bridgevbi.road import build_road_profile
-from bridgevbi.scenario import load_scenario
-from bridgevbi.solvers import SOLVERS, Problem
-from bridgevbi.vehicles import MODEL_BUILDERS, VehicleModel, as_moving_forces
+from bridgevbi.road.profile import build_road_profile
+from bridgevbi.solve import checks
+from bridgevbi.solve.newmark import NewmarkParameters
+from bridgevbi.solve.problem import Problem
+from bridgevbi.solve.recovery import (
+    NEGLIGIBLE_STATIC,
+    bridge_responses,
+    contact_positions,
+    dynamic_amplification,
+)
+from bridgevbi.solve.solvers import SOLVERS
+from bridgevbi.vehicles.database import build_vehicle
+from bridgevbi.vehicles.kinematics import activity, exit_time, kinematics_from_spec
+from bridgevbi.vehicles.model import as_moving_forces
 
 #: Extra road [m] beyond the approach ends so that every axle of an active vehicle is on it.
 _ROAD_MARGIN = 1.0
-
-
-def build_bridge(spec: dict, base_dir, n_lanes: int, stations=None) -> tuple[ModalBridge, list | None]:
-    """The modal model of ``spec`` (scenario ``bridge``) and the span lengths (beams).
-
-    ``stations`` [m], the output stations, become nodes of a built-in beam's mesh (exact
-    values there, :func:`bridgevbi.beam.beam_mesh`); without them the mesh has the
-    default stations, each span's midpoint, as nodes.
-    Damping: ``damping_ratio`` (per mode) or ``rayleigh_damping`` (two anchors), which
-    for a modal file replace the file's ratios.
-    """
-    n_modes = spec.get("modes", 10)
-    if "damping_ratio" in spec and "rayleigh_damping" in spec:
-        raise ScenarioError("bridge.rayleigh_damping", "give either damping_ratio or "
-                                                       "rayleigh_damping, not both")
-    if "modal_file" in spec:
-        bridge = _load_modal_cached(spec["modal_file"], base_dir)
-        if "modes" in spec and n_modes > bridge.n_modes:
-            warn_input("bridge.modes", f"{n_modes} modes asked for, the modal file holds "
-                                       f"{bridge.n_modes}: all {bridge.n_modes} are used")
-        bridge = bridge.truncated(min(n_modes, bridge.n_modes)) if "modes" in spec else bridge
-        if "damping_ratio" in spec:
-            bridge = bridge.with_damping(spec["damping_ratio"])
-        spans = None
-    else:
-        spans = list(spec["spans"])
-        extra = () if stations is None else _frozen(list(np.atleast_1d(stations)))
-        bridge = _cached_beam(_frozen(spans), _frozen(spec["flexural_rigidity"]),
-                              _frozen(spec["mass_per_length"]), int(n_modes),
-                              _frozen(spec.get("damping_ratio", 0.0)),
-                              float(spec.get("element_length", 0.5)), extra)
-    if "rayleigh_damping" in spec:
-        bridge = with_rayleigh_damping(bridge, spec["rayleigh_damping"])
-    return bridge.with_lanes(n_lanes), spans
-
-
-def _load_modal_cached(spec, base_dir):
-    """load_modal_file, read once per process for a NetCDF path (keyed by its path, size and
-    modification time, so an edited file is read again)."""
-    from pathlib import Path
-
-    if isinstance(spec, (str, Path)):
-        path = (Path(base_dir) / spec).resolve()
-        if path.is_file():
-            st = path.stat()
-            return _modal_netcdf(str(path), st.st_mtime_ns, st.st_size)
-    return load_modal_file(spec, base_dir)
-
-
-@lru_cache(maxsize=16)
-def _modal_netcdf(path, mtime_ns, size):
-    return load_modal_file(path, "/")
-
-
-def _frozen(value):
-    return tuple(float(v) for v in value) if isinstance(value, (list, tuple)) else float(value)
-
-
-@lru_cache(maxsize=16)
-def _cached_beam(spans, flexural_rigidity, mass_per_length, n_modes, damping_ratio, element_length,
-                 stations=()):
-    """The beam's modal model, computed once per process for a Monte Carlo study's many
-    events on the same bridge (the eigen-solve costs several times the time integration)."""
-    return beam_modal_model(list(spans), flexural_rigidity, mass_per_length, n_modes=n_modes,
-                            damping_ratio=damping_ratio, element_length=element_length,
-                            stations=stations)
-
-
-def build_vehicle(spec: dict, key: str, database=None) -> VehicleModel:
-    """A vehicle model from a scenario entry (builder name or database id)."""
-    name = spec["model"]
-    params = spec.get("parameters", {}) or {}
-    if name in MODEL_BUILDERS:
-        return MODEL_BUILDERS[name](params, key=f"{key}.parameters", name=name)
-    return vehicle_from_database(name, params, path=database, key=f"{key}.model")
 
 
 def default_time_step(models, bridge: ModalBridge, vehicle_freqs=None) -> float:
@@ -385,7 +314,7 @@ def to_dataset(event: PreparedEvent, result) -> xr.Dataset:
     ds = xr.Dataset(data, coords=coords)
     ds.attrs.update({
         "title": "bridgevbi single-event simulation",
-        "bridgevbi_version": bridgevbi.__version__,
+        "bridgevbi_version": __version__,
         "method": event.method,
         "time_step_s": p.time_step,
         "newmark_beta": event.newmark.beta,

@@ -40,7 +40,7 @@ KERNEL_METHODS = ("coupled", "iterative")
 
 def kernels() -> dict:
     """The compiled entry points, ``{method: numba dispatcher}``."""
-    from bridgevbi import solvers
+    from bridgevbi.solve import solvers
 
     return {"coupled": solvers._coupled_kernel, "iterative": solvers._iterative_kernel}
 

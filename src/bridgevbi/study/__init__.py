@@ -7,8 +7,13 @@
   :func:`select_time_history` keeps the histories of a representative event.
 """
 
-from bridgevbi.study.runner import (SampleError, combine_chunks, combine_histories, run_samples,
-                                    sample_seeds)
+from bridgevbi.study.runner import (
+                                    SampleError,
+                                    combine_chunks,
+                                    combine_histories,
+                                    run_samples,
+                                    sample_seeds,
+)
 from bridgevbi.study.summary import select_time_history, summarize_event
 
 __all__ = ["SampleError", "combine_chunks", "combine_histories", "run_samples", "sample_seeds",

@@ -18,8 +18,9 @@ from __future__ import annotations
 
 import yaml
 
+from bridgevbi.config.loading import coerce_numbers
+from bridgevbi.config.schema import load_schema, validate_against_schema
 from bridgevbi.errors import ScenarioError
-from bridgevbi.scenario import coerce_numbers, load_schema, validate_against_schema
 from bridgevbi.study.pipeline import bridge_scenario_section
 
 

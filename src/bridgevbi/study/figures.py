@@ -47,9 +47,17 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
-from bridgevbi.study.tables import (EVENT_TYPES, HEAVY_EVENT_QUANTILE, MIN_INTERVAL_SAMPLES, PHYSICAL_UNITS,
-                                    RESPONSES, _write_text_atomic, daf_frame, governing_stations,
-                                    running_statistics)
+from bridgevbi.study.tables import (
+    EVENT_TYPES,
+    HEAVY_EVENT_QUANTILE,
+    MIN_INTERVAL_SAMPLES,
+    PHYSICAL_UNITS,
+    RESPONSES,
+    _write_text_atomic,
+    daf_frame,
+    governing_stations,
+    running_statistics,
+)
 from bridgevbi.traffic.plots import save_figure
 
 __all__ = [

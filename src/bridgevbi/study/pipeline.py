@@ -156,7 +156,7 @@ def modal_stage(bridge: dict, output, base_dir=".") -> Path:
 
     A built-in beam's output ``stations`` become nodes of its mesh, so that its influence
     lines are exact there (:func:`bridgevbi.simulation.build_bridge`)."""
-    from bridgevbi.simulation import build_bridge
+    from bridgevbi.bridge.build import build_bridge
 
     spec = bridge_scenario_section(bridge)
     model, spans = build_bridge(spec, Path(base_dir), 1, bridge.get("stations"))
@@ -312,10 +312,10 @@ def design_stage(config: dict, events: dict, summaries: dict, modal: dict, outpu
         JSON file: ``{"scenarios": [...], "metadata": [...], "keep_histories": [...],
         "input_files": [...]}``.
     """
+    import xarray as xr
+
     from bridgevbi.traffic.events import events_to_scenarios
     from bridgevbi.traffic.table import loaded_fractions, read_frame
-
-    import xarray as xr
 
     scenarios, metadata, keep = [], [], []
     per = int(config["events_per_bridge"])

@@ -40,7 +40,8 @@ import numpy as np
 import xarray as xr
 
 from bridgevbi.errors import ScenarioError
-from bridgevbi.road import DEFAULT_GRID_SPACING, ISO8608_CLASSES, build_road_profile, iso8608_psd
+from bridgevbi.road.iso8608 import ISO8608_CLASSES, iso8608_psd
+from bridgevbi.road.profile import DEFAULT_GRID_SPACING, build_road_profile
 
 #: Spawn-key prefix of the roughness realizations under the study seed.
 ROUGHNESS_STREAM = 2

@@ -158,7 +158,7 @@ def solve_chunk(first: int, scenarios: list, seeds: list, metadata: list, keep: 
     """
     started = time.time()
     t0 = time.perf_counter()
-    import bridgevbi    # the first chunk of a fresh worker process pays for the imports
+    import bridgevbi  # the first chunk of a fresh worker process pays for the imports
 
     import_s = time.perf_counter() - t0
     keep = set(keep)
@@ -969,7 +969,7 @@ def code_digest() -> str:
     that changes only the workflow, the tests or the documentation leaves it unchanged, so
     the chunks solved before are reused; any change of the package recomputes them.
     """
-    from bridgevbi.database import default_database_path
+    from bridgevbi.vehicles.database import default_database_path
 
     root = Path(__file__).resolve().parents[1]
     h = hashlib.sha256()

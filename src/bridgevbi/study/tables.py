@@ -77,7 +77,9 @@ from scipy import stats
 from bridgevbi.errors import ScenarioError
 from bridgevbi.io import write_text_atomic
 from bridgevbi.study.codes import code_comparison_rows
-from bridgevbi.traffic.events import EVENT_TYPES  # the order the tables and figures list them
+from bridgevbi.traffic.events import (
+    EVENT_TYPES,  # the order the tables and figures list them
+)
 
 __all__ = [
     "DEFAULT_SPEED_BANDS_KMH",

@@ -1,7 +1,9 @@
 """Random traffic for bridge studies: streams of database vehicles, their tables and events.
 
 * :mod:`~bridgevbi.traffic.table`: the traffic table (one row per vehicle), Parquet and CSV
-  files, and engine scenario vehicles from its rows;
+  files;
+* :mod:`~bridgevbi.traffic.vehicles`: engine scenario vehicles from table rows or from
+  smoothed automaton trajectories;
 * :mod:`~bridgevbi.traffic.sampler`: Monte Carlo streams (TVDUM Table 2 gaps; per-class
   empty/loaded weights, or TVDUM's one lognormal);
 * :mod:`~bridgevbi.traffic.wim`: weigh-in-motion CSV import;
@@ -10,26 +12,37 @@
 * :mod:`~bridgevbi.traffic.automaton`: Nagel–Schreckenberg cellular-automaton traffic with
   lane changing, several lanes, both directions, periodic road;
 * :mod:`~bridgevbi.traffic.smoothing`: automaton trajectories made smooth (bounded
-  acceleration and jerk, no overlap) and turned into engine vehicles;
+  acceleration and jerk, no overlap);
 * :mod:`~bridgevbi.traffic.plots`: a TVDUM Fig. 8-style sample plot and space–time diagrams.
 """
 
-from bridgevbi.traffic.automaton import (AutomatonResult, automaton_config,  # noqa: F401
-                                         automaton_trajectories, fundamental_diagram,
-                                         simulate_automaton)
+import importlib
 
-from bridgevbi.traffic.events import (cut_events, event_statistics,  # noqa: F401
-                                      events_to_scenarios)
-from bridgevbi.traffic.plots import plot_space_time, plot_traffic_sample  # noqa: F401
-from bridgevbi.traffic.sampler import fit_empty_loaded, sample_traffic  # noqa: F401
-from bridgevbi.traffic.smoothing import (smooth_lane, smooth_trajectory,  # noqa: F401
-                                         trajectories_to_vehicles)
-from bridgevbi.traffic.table import (make_table, read_table, table_to_vehicles,  # noqa: F401
-                                     validate_table, write_table)
-from bridgevbi.traffic.wim import read_wim_csv  # noqa: F401
+#: Where each public name lives; the submodules load on first use, so that importing one
+#: of them (say :mod:`~bridgevbi.traffic.table` in an events job) does not pay for numba
+#: (automaton, smoothing) or matplotlib (plots).
+_EXPORTS = {
+    "AutomatonResult": "automaton", "automaton_config": "automaton",
+    "automaton_trajectories": "automaton", "fundamental_diagram": "automaton",
+    "simulate_automaton": "automaton",
+    "cut_events": "events", "event_statistics": "events", "events_to_scenarios": "events",
+    "plot_space_time": "plots", "plot_traffic_sample": "plots",
+    "fit_empty_loaded": "sampler", "sample_traffic": "sampler",
+    "smooth_lane": "smoothing", "smooth_trajectory": "smoothing",
+    "make_table": "table", "read_table": "table", "validate_table": "table",
+    "write_table": "table",
+    "table_to_vehicles": "vehicles", "trajectories_to_vehicles": "vehicles",
+    "read_wim_csv": "wim",
+}
 
-__all__ = ["AutomatonResult", "automaton_config", "automaton_trajectories", "cut_events",
-           "event_statistics", "events_to_scenarios", "fit_empty_loaded", "fundamental_diagram", "make_table",
-           "plot_space_time", "plot_traffic_sample", "read_table", "read_wim_csv",
-           "sample_traffic", "simulate_automaton", "smooth_lane", "smooth_trajectory",
-           "table_to_vehicles", "trajectories_to_vehicles", "validate_table", "write_table"]
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str):
+    if name in _EXPORTS:
+        return getattr(importlib.import_module(f"bridgevbi.traffic.{_EXPORTS[name]}"), name)
+    raise AttributeError(f"module 'bridgevbi.traffic' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return __all__

@@ -102,8 +102,8 @@ import numba
 import numpy as np
 import pandas as pd
 
+from bridgevbi.config.schema import load_schema, validate_against_schema
 from bridgevbi.errors import ScenarioError
-from bridgevbi.scenario import load_schema, validate_against_schema
 
 _JIT = dict(cache=True, nogil=True, fastmath=False)
 

@@ -42,7 +42,8 @@ import numpy as np
 import pandas as pd
 
 from bridgevbi.errors import ScenarioError
-from bridgevbi.traffic.table import COLUMNS, _kind, make_table, table_to_vehicles, validate_table
+from bridgevbi.traffic.table import COLUMNS, _kind, make_table, validate_table
+from bridgevbi.traffic.vehicles import table_to_vehicles
 
 #: Event types, in the order of :func:`event_statistics`.
 EVENT_TYPES = ("single", "following", "side_by_side", "staggered", "opposing", "multiple", "platoon")

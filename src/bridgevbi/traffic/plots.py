@@ -26,8 +26,8 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
-from bridgevbi.io import write_atomic
 from bridgevbi.errors import ScenarioError
+from bridgevbi.io import write_atomic
 
 _MARKERS = ("o", "s", "^", "v", "D", "P", "X", "*")
 

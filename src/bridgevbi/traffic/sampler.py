@@ -81,11 +81,12 @@ import math
 import numpy as np
 import scipy.stats
 
-from bridgevbi.database import load_vehicle_database
+from bridgevbi.config.loading import read_mapping
+from bridgevbi.config.schema import load_schema, validate_against_schema
 from bridgevbi.errors import ScenarioError
-from bridgevbi.scenario import load_schema, read_mapping, validate_against_schema
 from bridgevbi.traffic.table import make_table
-from bridgevbi.vehicles import GRAVITY
+from bridgevbi.vehicles.database import load_vehicle_database
+from bridgevbi.vehicles.model import GRAVITY
 
 #: The TVDUM vehicle classes (Table 1) in the database.
 TVDUM_CLASSES = ("M1", "M2", "M3", "M4", "M5", "M6", "M7")

@@ -118,13 +118,9 @@ from bridgevbi.errors import ScenarioError
 
 _JIT = dict(cache=True, nogil=True, fastmath=False)
 
+
 #: Relative overshoot of PCHIP's acceleration that the speed-dependent limits allow for.
 PCHIP_TOLERANCE = 0.05
-
-
-# ---------------------------------------------------------------------------------------
-# Kernel
-# ---------------------------------------------------------------------------------------
 
 
 @numba.njit(**_JIT)
@@ -260,13 +256,6 @@ def _track(target, target_speed, target_acc, upper, x0, v0, h, acc, dec, jerk, o
             v[j + 1] = 0.0
     a_out[n - 1] = a_prev
     return x, v, a_out
-
-
-
-
-# ---------------------------------------------------------------------------------------
-# Kernel: all vehicles of one direction together
-# ---------------------------------------------------------------------------------------
 
 
 @numba.njit(**_JIT)
@@ -497,10 +486,6 @@ def _ring(ref, ref_speed, own, own_min, ca_lane, back, n_lanes, L, h, acc, dec, 
     return x, v, a, lane, gap, stats
 
 
-# ---------------------------------------------------------------------------------------
-# One vehicle
-# ---------------------------------------------------------------------------------------
-
 #: How far below a bound the tracking target is kept [m], so that following a leader does
 #: not ride the safety limit (which would brake at the last moment).
 TARGET_CLEARANCE = 0.1
@@ -633,11 +618,6 @@ def smooth_trajectory(time, position, max_acceleration: float = 3.0,
     x, v, a = _run(grid, ref, ref_speed, float(max_lead), bound, bound_speed, bound_acc,
                    max_acceleration, max_deceleration, max_jerk, tracking_frequency, dt_out)
     return (grid, x, v, a) if return_speed else (grid, x)
-
-
-# ---------------------------------------------------------------------------------------
-# All vehicles of one direction
-# ---------------------------------------------------------------------------------------
 
 
 def _pivot(trajectories: pd.DataFrame):
@@ -803,164 +783,3 @@ def smooth_lane(trajectories: pd.DataFrame, max_acceleration: float = 3.0,
                      mean_lag_m=float(lag.mean()), max_lag_m=float(lag.max()),
                      dt_out=float(dt_out), road_length=L)
     return out
-
-
-def _laps(t, s, L, run_in, run_out):
-    """(lap, slice) of every lap of one vehicle: samples with -run_in <= s - lap L <= L + run_out,
-    widened by one sample each side."""
-    out = []
-    for lap in range(int(math.floor((s[0] - L - run_out) / L)), int(math.floor((s[-1] + run_in) / L)) + 1):
-        inside = np.nonzero((s - lap * L >= -run_in) & (s - lap * L <= L + run_out))[0]
-        if inside.size:
-            k0, k1 = max(inside[0] - 1, 0), min(inside[-1] + 1, s.size - 1)
-            if k1 > k0:
-                out.append((lap, slice(k0, k1 + 1)))
-    return out
-
-
-# ---------------------------------------------------------------------------------------
-# Engine vehicles
-# ---------------------------------------------------------------------------------------
-
-
-def trajectories_to_vehicles(trajectories: pd.DataFrame, classes_to_models, bridge_start: float,
-                             bridge_end: float, direction_layout=None, *, approach_length=None,
-                             road_length=None, window=None, run_in: float = 150.0,
-                             run_out: float = 30.0, smooth: bool = True, **smooth_options):
-    """Engine scenario vehicles, one per passage over the road, from automaton trajectories.
-
-    Parameters
-    ----------
-    trajectories : pandas.DataFrame
-        Output of :func:`~bridgevbi.traffic.automaton.simulate_automaton` (all vehicles of
-        each direction present).
-    classes_to_models : mapping
-        Automaton class → database id (``"M2"``) or ``{"model": ..., "parameters": {...}}``.
-    bridge_start, bridge_end : float
-        Deck ends x_s < x_e [m].
-    direction_layout : mapping, optional
-        ``{1: [engine lane of automaton lane 0, 1, …], -1: [...]}``; default direction +1 on
-        lanes 0 … n−1 and −1 on n … 2n−1.
-    approach_length : float, optional
-        Road before the deck [m]; default (ring length − deck length)/2.
-    road_length : float, optional
-        Ring length [m]; default ``trajectories.attrs["road_length"]``.
-    window : (float, float), optional
-        Times [t0, t1] [s]: the passages on the road (road coordinate 0 ≤ s ≤ ring length
-        + run_out) at some time in it are returned, with engine time t − t0.  Default the
-        whole record — give a window for long records: the smoothing keeps
-        (duration / dt_out) × vehicles samples of each direction in memory.  Smoothing
-        starts ``run_in`` / (highest speed) + 1 s before t0 when the record allows, so that
-        passages entering at t0 have their run-in.
-    run_in, run_out : float
-        Each passage's samples start ``run_in`` before the road (s < 0, off the engine's
-        road) and end ``run_out`` after it, which should exceed the longest vehicle so
-        that its rear leaves the road [m].
-    smooth : bool
-        Smooth with :func:`smooth_lane` (else raw cell positions — only for checks: the
-        engine would see the speed jump by 7.5 m/s).
-    **smooth_options
-        Passed on to :func:`smooth_lane` (``dt_out``, ``max_acceleration``, …).
-
-    Returns
-    -------
-    vehicles : list of dict
-        Scenario vehicles ``{model, [parameters], direction, lane, trajectory: {time,
-        position}}``: engine times [s] and deck positions of the front axle [m].
-    passages : pandas.DataFrame
-        One row per vehicle in the same order: ``vehicle_id``, ``lap``, ``class``,
-        ``model``, ``direction``, ``ring_lane`` (lane of the smoothed vehicle on the ring
-        when its front reaches the deck), ``lane`` (engine lane), ``t_enter``, ``t_leave``
-        (engine times [s] at which the front reaches the start and the end of the deck; NaN
-        if not within the samples).
-    """
-    L = _road_length(trajectories, road_length)
-    try:
-        x_s, x_e = float(bridge_start), float(bridge_end)
-    except (TypeError, ValueError):
-        raise ScenarioError("bridge_start", "expected numbers bridge_start < bridge_end [m]") from None
-    if not (np.isfinite(x_s) and np.isfinite(x_e) and x_e > x_s):
-        raise ScenarioError("bridge_end", f"expected bridge_start < bridge_end [m], got {x_s}, {x_e}")
-    deck = x_e - x_s
-    ap = (L - deck) / 2.0 if approach_length is None else float(approach_length)
-    if not np.isfinite(ap) or ap < 0 or 2 * ap + deck > L * (1 + 1e-9):
-        raise ScenarioError("approach_length", f"approach + deck + approach must fit in the ring of "
-                                               f"{L} m (deck {deck} m, approach {ap} m)")
-    if not isinstance(classes_to_models, dict):
-        raise ScenarioError("classes_to_models", "expected a mapping class -> database id or "
-                                                 "{model, parameters}")
-    n_lanes = int(trajectories.attrs.get("lanes", int(trajectories["lane"].max()) + 1))
-    if direction_layout is None:
-        direction_layout = {1: list(range(n_lanes)), -1: list(range(n_lanes, 2 * n_lanes))}
-    t_all = trajectories["time_s"].to_numpy(dtype=float)
-    if window is None:
-        t0, t1 = float(t_all.min()), float(t_all.max())
-    else:
-        try:
-            t0, t1 = (float(w) for w in window)
-        except (TypeError, ValueError):
-            raise ScenarioError("window", "expected (t0, t1) [s]") from None
-        if not t1 > t0:
-            raise ScenarioError("window", f"expected t0 < t1 [s], got {window!r}")
-    vmax = float(trajectories["speed_mps"].max()) if "speed_mps" in trajectories else 40.0
-    early = run_in / max(vmax, 1.0) + 1.0
-    vehicles, rows = [], []
-    for direction, part in trajectories.groupby("direction", sort=False):
-        direction = int(direction)
-        if direction not in direction_layout:
-            raise ScenarioError("direction_layout", f"no lanes given for direction {direction}")
-        layout = list(direction_layout[direction])
-        sel = part[(part["time_s"] >= t0 - early - 1e-9) & (part["time_s"] <= t1 + 1e-9)].copy()
-        sel.attrs = dict(trajectories.attrs)
-        if smooth:
-            sm = smooth_lane(sel, road_length=L, **smooth_options)
-        else:
-            sm = sel.sort_values(["vehicle_id", "time_s"], kind="stable")
-        for vid, g in sm.groupby("vehicle_id", sort=True):
-            t_v = g["time_s"].to_numpy()
-            s_v = g["position_m"].to_numpy()
-            lane_v = g["lane"].to_numpy()
-            klass = str(g["class"].iloc[0]) if "class" in g else None
-            for lap, sl in _laps(t_v, s_v, L, run_in, run_out):
-                t, s = t_v[sl], s_v[sl] - lap * L
-                road = (s >= 0.0) & (s <= L + run_out)
-                if not road.any() or t[road][-1] < t0 or t[road][0] > t1:
-                    continue
-                on = np.nonzero(s >= ap)[0]
-                ring_lane = int(lane_v[sl][on[0] if on.size else 0])
-                if not 0 <= ring_lane < len(layout):
-                    raise ScenarioError("direction_layout", f"direction {direction} has no engine "
-                                                            f"lane for automaton lane {ring_lane}")
-                spec = classes_to_models.get(klass)
-                if isinstance(spec, str):
-                    veh = {"model": spec}
-                elif isinstance(spec, dict) and isinstance(spec.get("model"), str):
-                    veh = {"model": spec["model"]}
-                    if spec.get("parameters"):
-                        veh["parameters"] = dict(spec["parameters"])
-                else:
-                    raise ScenarioError(f"classes_to_models.{klass}",
-                                        f"no model for class {klass!r}; expected a database id or "
-                                        f"{{model: id, parameters: {{...}}}}")
-                deck_x = x_s - ap + s if direction == 1 else x_e + ap - s
-                veh.update(direction=direction, lane=int(layout[ring_lane]),
-                           trajectory={"time": (t - t0).tolist(), "position": deck_x.tolist()})
-                vehicles.append(veh)
-                rows.append({"vehicle_id": int(vid), "lap": int(lap), "class": klass,
-                             "model": veh["model"], "direction": direction,
-                             "ring_lane": ring_lane, "lane": veh["lane"],
-                             "t_enter": _crossing(t - t0, s, ap),
-                             "t_leave": _crossing(t - t0, s, ap + deck)})
-    return vehicles, pd.DataFrame(rows, columns=["vehicle_id", "lap", "class", "model", "direction",
-                                                 "ring_lane", "lane", "t_enter", "t_leave"])
-
-
-def _crossing(t, s, level):
-    """First time [s] at which s reaches ``level`` (linear between samples), NaN if never."""
-    k = np.nonzero(s >= level)[0]
-    if k.size == 0:
-        return float("nan")
-    j = k[0]
-    if j == 0:
-        return float(t[0]) if s[0] == level else float("nan")
-    return float(t[j - 1] + (level - s[j - 1]) / (s[j] - s[j - 1]) * (t[j] - t[j - 1]))

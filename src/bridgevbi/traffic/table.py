@@ -36,8 +36,7 @@ a first line ``# bridgevbi: {json}`` holds the same metadata).  Both readers ret
 identical to the one written.  Files are written to a temporary file beside the destination
 and renamed onto it, so a failed write never leaves a partial file.
 
-:func:`table_to_vehicles` turns rows into engine scenario vehicles that reproduce the axle
-loads, spacings and gross weight exactly.
+:func:`bridgevbi.traffic.vehicles.table_to_vehicles` turns rows into engine scenario vehicles.
 """
 
 from __future__ import annotations
@@ -50,14 +49,14 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from bridgevbi.io import write_atomic
-from bridgevbi.database import load_vehicle_database, scale_to_gross_weight
 from bridgevbi.errors import ScenarioError
-from bridgevbi.vehicles import GRAVITY
+from bridgevbi.io import write_atomic
+from bridgevbi.vehicles.database import load_vehicle_database
 
 #: The columns of a traffic table, in order.
 COLUMNS = ("vehicle_id", "lane", "direction", "model", "gross_weight_kN", "axle_loads_kN",
            "axle_spacings_m", "speed_mps", "entry_time_s", "position_m")
+
 
 #: Unit of each column.
 UNITS = {"vehicle_id": "-", "lane": "-", "direction": "+1 towards +x, -1 towards -x",
@@ -67,15 +66,17 @@ UNITS = {"vehicle_id": "-", "lane": "-", "direction": "+1 towards +x, -1 towards
          "loaded_fraction": "1 (gross weight / legal weight of the class)",
          "spacing_misfit_m": "m (RMS of measured minus model axle spacings)"}
 
+
 _DTYPES = {"vehicle_id": "int64", "lane": "int64", "direction": "int64", "model": "str",
            "gross_weight_kN": "float64", "axle_loads_kN": "list", "axle_spacings_m": "list",
            "speed_mps": "float64", "entry_time_s": "float64", "position_m": "float64"}
 
+
 _FORMAT = "bridgevbi.traffic_table"
+
+
 _META_KEY = b"bridgevbi"
 
-
-# --------------------------------------------------------------------------- construction
 
 def _series(values, kind: str, name: str) -> pd.Series:
     if kind == "list":
@@ -180,8 +181,6 @@ def validate_table(table, key: str = "table") -> pd.DataFrame:
                                 f"expected the sum of the axle loads {total!r} kN, got {gross[i]!r}")
     return table
 
-
-# --------------------------------------------------------------------------- files
 
 def _metadata(df: pd.DataFrame) -> dict:
     kinds = {c: _kind(df[c]) for c in df.columns}
@@ -338,104 +337,3 @@ def loaded_fractions(table: pd.DataFrame, database=None) -> np.ndarray:
     db = load_vehicle_database(database)
     legal = np.array([float(db.get(m, {}).get("legal_weight", np.nan)) / 1e3 for m in table["model"]])
     return table["gross_weight_kN"].to_numpy(float) / legal
-
-
-# --------------------------------------------------------------------------- engine vehicles
-
-def representable(entry: dict, axle_loads_N, axle_spacings_m) -> str | None:
-    """Why a database model cannot carry these axle loads and spacings, or None if it can.
-
-    The builders need every suspension to carry a positive load (axle load above the axle's
-    own weight) and, for a tractor semi-trailer, a positive kingpin load with the tractor body
-    mass scaled with the gross weight (as :func:`table_to_vehicles` does).
-    """
-    p = entry["parameters"]
-    loads = np.asarray(axle_loads_N, float)
-    spac = np.asarray(axle_spacings_m, float)
-    if loads.size != len(p["axle_loads"]):
-        return f"the model has {len(p['axle_loads'])} axles, not {loads.size}"
-    masses = np.asarray(p["axle_masses"], float)
-    sprung = loads - GRAVITY * masses
-    if np.any(sprung <= 0):
-        i = int(np.argmax(sprung <= 0))
-        return f"axle {i + 1} load {loads[i] / 1e3:.3f} kN is below the axle's own weight " \
-               f"{GRAVITY * masses[i] / 1e3:.3f} kN"
-    if entry["model"] == "tractor_semitrailer":
-        nt = int(p["tractor_axles"])
-        w0 = float(np.sum(p["axle_loads"]))
-        mt = float(p["tractor_body_mass"]) * loads.sum() / w0
-        if sprung[:nt].sum() - GRAVITY * mt <= 0:
-            return "the tractor body outweighs the tractor axle loads (no kingpin load)"
-        if _kingpin(p, spac) < 0:
-            return "the kingpin would lie ahead of the front axle"
-    return None
-
-
-def _kingpin(p: dict, spacings) -> float:
-    """Kingpin [m behind the front axle] at the database's distance ahead of the last tractor axle."""
-    nt = int(p["tractor_axles"])
-    lead = float(np.sum(p["axle_spacings"][:nt - 1])) - float(p["kingpin_position"])
-    return float(np.sum(spacings[:nt - 1])) - lead
-
-
-def vehicle_parameters(entry: dict, axle_loads_N, axle_spacings_m) -> dict:
-    """Overrides of a database entry that give it these axle loads [N] and spacings [m].
-
-    ``axle_loads`` and ``axle_spacings`` are replaced; the tractor body mass (and any pitch
-    inertia given directly) are scaled with the gross weight as the database's
-    ``gross_weight`` override does; with changed spacings the kingpin keeps its distance ahead
-    of the last tractor axle.
-    """
-    p = entry["parameters"]
-    loads = [float(v) for v in axle_loads_N]
-    spac = [float(v) for v in axle_spacings_m]
-    out = {"axle_loads": loads, "axle_spacings": spac}
-    scaled = scale_to_gross_weight(p, math.fsum(loads))
-    for name in ("tractor_body_mass", "pitch_inertia", "tractor_pitch_inertia", "trailer_pitch_inertia"):
-        if name in p and scaled[name] != p[name]:
-            out[name] = scaled[name]
-    if entry["model"] == "tractor_semitrailer" and spac != [float(s) for s in p["axle_spacings"]]:
-        out["kingpin_position"] = _kingpin(p, spac)
-    return out
-
-
-def table_to_vehicles(table: pd.DataFrame, time_origin: float = 0.0, database=None) -> list[dict]:
-    """Engine scenario vehicles (README, scenario format) reproducing each row of ``table``.
-
-    Parameters
-    ----------
-    table : DataFrame
-        A traffic table.
-    time_origin : float
-        Stream time [s] that becomes t = 0 of the scenario: ``position`` is the front-axle x
-        at that time, ``position_m + direction × speed_mps × time_origin``.
-    database : path, optional
-        Vehicle database (default: the package's ``data/vehicles/database.yaml``).
-
-    Returns
-    -------
-    list of dict
-        ``{model, parameters, speed, position, direction, lane}`` per row, in table order;
-        ``parameters`` from :func:`vehicle_parameters` (axle loads converted to N).
-    """
-    validate_table(table)
-    db = load_vehicle_database(database)
-    out = []
-    for i, row in enumerate(table[list(COLUMNS)].itertuples(index=False)):
-        if row.model not in db:
-            raise ScenarioError(f"table[{i}].model", f"unknown database id {row.model!r}; "
-                                                     f"expected one of {sorted(db)}")
-        entry = db[row.model]
-        if "axle_loads" not in entry["parameters"]:
-            raise ScenarioError(f"table[{i}].model", f"{row.model} is not defined by axle loads")
-        loads = [1e3 * float(v) for v in row.axle_loads_kN]
-        why = representable(entry, loads, row.axle_spacings_m)
-        if why:
-            raise ScenarioError(f"table[{i}].axle_loads_kN", f"model {row.model} cannot carry them: {why}")
-        out.append({"model": row.model,
-                    "parameters": vehicle_parameters(entry, loads, row.axle_spacings_m),
-                    "speed": float(row.speed_mps),
-                    "position": float(row.position_m + row.direction * row.speed_mps * time_origin),
-                    "direction": int(row.direction), "lane": int(row.lane)})
-    return out
-

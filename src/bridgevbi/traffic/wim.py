@@ -52,10 +52,11 @@ from pathlib import Path
 
 import numpy as np
 
-from bridgevbi.database import load_vehicle_database
 from bridgevbi.errors import ScenarioError, warn_input
 from bridgevbi.traffic.sampler import TVDUM_CLASSES, legal_weight_kN
-from bridgevbi.traffic.table import make_table, representable
+from bridgevbi.traffic.table import make_table
+from bridgevbi.traffic.vehicles import representable
+from bridgevbi.vehicles.database import load_vehicle_database
 
 REQUIRED = ("timestamp", "lane", "direction", "speed", "axle_spacings", "axle_loads")
 #: Default candidate models: the light vehicles and the TVDUM classes.

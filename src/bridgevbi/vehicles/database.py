@@ -26,9 +26,10 @@ from functools import lru_cache
 from importlib import resources
 from pathlib import Path
 
+from bridgevbi.config.loading import read_yaml_checked
 from bridgevbi.errors import ScenarioError
-from bridgevbi.scenario import read_yaml_checked
-from bridgevbi.vehicles import MODEL_BUILDERS, VehicleModel, number_list
+from bridgevbi.vehicles.builders import MODEL_BUILDERS, number_list
+from bridgevbi.vehicles.model import VehicleModel
 
 
 def default_database_path() -> Path:
@@ -110,3 +111,12 @@ def scale_to_gross_weight(params: dict, gross_weight, key: str = "gross_weight")
         if name in out:  # inertia given directly: scale with the body mass
             out[name] = float(out[name]) * factor
     return out
+
+
+def build_vehicle(spec: dict, key: str, database=None) -> VehicleModel:
+    """A vehicle model from a scenario entry (builder name or database id)."""
+    name = spec["model"]
+    params = spec.get("parameters", {}) or {}
+    if name in MODEL_BUILDERS:
+        return MODEL_BUILDERS[name](params, key=f"{key}.parameters", name=name)
+    return vehicle_from_database(name, params, path=database, key=f"{key}.model")

@@ -36,13 +36,24 @@ import os
 import numpy as np
 
 from bridgevbi.errors import ScenarioError, warn_input
+from bridgevbi.road.features import feature_length
 
 #: Steps per period below which a warning is given (module docstring).
 STEPS_PER_PERIOD_BRIDGE = 10
+
+
 STEPS_PER_PERIOD_VEHICLE_BODY = 10
+
+
 STEPS_PER_PERIOD_VEHICLE_HIGHEST = 4
+
+
 STEPS_PER_FEATURE = 4
+
+
 STEPS_ON_DECK = 10
+
+
 #: Largest built-in beam (degrees of freedom of its dense eigen-problem).
 MAX_BEAM_DOFS = 20_000
 
@@ -174,21 +185,6 @@ def check_time_resolution(time_step: float, bridge_frequency: float, vehicle_fre
                        f"{time_step:g} s gives {1 / (high * time_step):.2g} steps per period of the "
                        f"highest mode of {key} ({high:.3g} Hz, axle hop); at least "
                        f"{STEPS_PER_PERIOD_VEHICLE_HIGHEST} are needed for the contact forces")
-
-
-def feature_length(feature: dict) -> float | None:
-    """The length over which a road feature varies [m] (None when it has none)."""
-    kind = feature.get("kind")
-    try:
-        if kind == "bump":
-            return float(feature["length"])
-        if kind == "sine":
-            return float(feature["wavelength"])
-        if kind == "ramp":
-            return float(feature["end"]) - float(feature["start"])
-    except (KeyError, TypeError, ValueError):
-        return None     # malformed: the road module names the key
-    return None
 
 
 def check_feature_crossing(features, speeds, time_step: float, key: str = "road.features") -> None:

@@ -39,8 +39,18 @@ import pandas as pd
 import scipy.interpolate
 import xarray as xr
 
-from bridgevbi.bridge import (LONGEST_DECK, RESPONSES, ModalBridge, check_normalisation,
-                              detect_supports, from_dataset, with_moments_from_influence)
+from bridgevbi.bridge.modal import (
+    LONGEST_DECK,
+    RESPONSES,
+    STATION_TOLERANCE,
+    ModalBridge,
+    _fmt,
+    detect_supports,
+)
+from bridgevbi.bridge.normalisation import (
+    check_normalisation,
+    with_moments_from_influence,
+)
 from bridgevbi.errors import ScenarioError, warn_input
 
 
@@ -305,3 +315,109 @@ def load_modal_file(spec, base_dir=".", key: str = "bridge.modal_file") -> Modal
     except Exception as exc:
         raise ScenarioError(key, f"cannot read NetCDF {path}: {exc}") from None
     return from_dataset(ds, key=key)
+
+
+def _parse_numbers(value) -> np.ndarray | None:
+    """A list of numbers from an attribute (comma-separated string or numbers)."""
+    if value is None:
+        return None
+    if isinstance(value, str):
+        value = [v for v in value.replace(" ", "").split(",") if v]
+    try:
+        return np.atleast_1d(np.asarray(value, dtype=float))
+    except ValueError:
+        return None
+
+
+def from_dataset(ds: xr.Dataset, key: str = "modal_file", mass_per_length=None) -> ModalBridge:
+    """Build a :class:`ModalBridge` from its xarray representation (see ``to_dataset``).
+
+    ``modal_mass(mode)`` [kg], when present, divides the shapes, slopes and moments (so
+    that φᵀMφ = 1).  Supports come from the attribute ``supports_m`` (or ``spans_m``, span
+    lengths from ``x[0]``), or else from :func:`detect_supports`.  Without ``mode_moment``
+    but with moment influence lines, μ_n at the influence stations follows from
+    :func:`with_moments_from_influence` (mass per length from ``mass_per_length``, the
+    attribute ``mass_per_length_kg_m``, or inferred).
+    """
+    pass
+
+    for required in ("frequency", "mode_shape", "x"):
+        if required not in ds.variables:
+            raise ScenarioError(key, f"missing variable {required!r}")
+    x = np.asarray(ds["x"].values, float)
+
+    def get(name, dims):
+        """Variable ``name`` with dims ``dims`` (a missing leading ``lane`` is added)."""
+        if name not in ds:
+            return None
+        var = ds[name]
+        if dims[0] == "lane" and "lane" not in var.dims:
+            var = var.expand_dims(lane=[0])
+        if set(var.dims) != set(dims):
+            raise ScenarioError(f"{key}.{name}", f"expected dimensions {dims} (or without "
+                                                 f"'lane'), got {var.dims}")
+        return np.asarray(var.transpose(*dims).values, float)
+
+    lxm = ("lane", "x", "mode")
+    shape = get("mode_shape", lxm)
+    modal_mass = get("modal_mass", ("mode",))
+    arrays = validate_modal_arrays(
+        x=x, frequency=get("frequency", ("mode",)), mode_shape=shape,
+        damping_ratio=get("damping_ratio", ("mode",)), modal_mass=modal_mass, key=key)
+    order = arrays["order"]
+    scale = 1.0 if modal_mass is None else 1.0 / np.sqrt(modal_mass[order])
+
+    def modal(name, dims, n_rows):
+        arr = get(name, dims)
+        if arr is None:
+            return None
+        want = (arrays["mode_shape"].shape[0], n_rows, order.size)
+        if arr.shape != want:
+            raise ScenarioError(f"{key}.{name}", f"expected shape {dims} = {want}, got {arr.shape}")
+        if not np.all(np.isfinite(arr)):
+            raise ScenarioError(f"{key}.{name}", "values must be finite")
+        return arr[..., order] * scale
+
+    slope = modal("mode_slope", lxm, x.size)
+    if slope is None:
+        slope = spline_slopes(arrays["x"], arrays["mode_shape"])
+    station = (np.asarray(ds["influence_station"].values, float)
+               if "influence_station" in ds.coords else None)
+    influence = {}
+    for resp in RESPONSES:
+        arr = get(f"influence_{resp}", ("lane", "influence_station", "x"))
+        if arr is not None:
+            influence[resp] = arr
+    pass
+
+    n_lanes = arrays["mode_shape"].shape[0]
+    station, influence = validate_influence(station, influence, x, n_lanes, key)
+    slopes = {}
+    for resp in influence:
+        arr = get(f"influence_slope_{resp}", ("lane", "influence_station", "x"))
+        if arr is not None:
+            slopes[resp] = validate_influence(station, {f"slope_{resp}": arr}, x, n_lanes,
+                                              key)[1][f"slope_{resp}"]
+    supports = _parse_numbers(ds.attrs.get("supports_m"))
+    if supports is None and _parse_numbers(ds.attrs.get("spans_m")) is not None:
+        supports = x[0] + np.concatenate([[0.0], np.cumsum(_parse_numbers(ds.attrs["spans_m"]))])
+    if supports is None:
+        supports = detect_supports(x, arrays["mode_shape"])
+    elif (supports.size < 2 or np.any(np.diff(supports) <= 0)
+          or supports[0] < x[0] - STATION_TOLERANCE or supports[-1] > x[-1] + STATION_TOLERANCE):
+        raise ScenarioError(f"{key}.supports_m", f"expected increasing supports [m] on the deck "
+                                                 f"[{x[0]:g}, {x[-1]:g}] m, got {_fmt(supports)}")
+    bridge = ModalBridge(
+        x=arrays["x"], frequency=arrays["frequency"], damping_ratio=arrays["damping_ratio"],
+        mode_shape=arrays["mode_shape"], mode_slope=slope,
+        mode_moment=modal("mode_moment", lxm, x.size),
+        influence_station=station, influence=influence, influence_slope=slopes,
+        influence_mode_moment=(modal("influence_mode_moment", ("lane", "influence_station", "mode"),
+                                     station.size) if station is not None else None),
+        supports=supports, name=str(ds.attrs.get("name", "imported")), attrs=dict(ds.attrs),
+    )
+    if bridge.influence_mode_moment is None:
+        if mass_per_length is None:
+            mass_per_length = _parse_numbers(ds.attrs.get("mass_per_length_kg_m"))
+        bridge = with_moments_from_influence(bridge, mass_per_length, key)
+    return bridge

@@ -24,31 +24,13 @@ exact whatever the number of modes; the truncated sum converges as 1/ω_n² inst
 where they are given (``influence_station``): an influence line has a kink at its own
 station, so interpolating between two of them is wrong by tens of per cent.
 
-Without moment shapes, eq. (2) still needs μ_n at the influence stations.  A mode is the
-static deflection of the deck under its own inertial load ω_n² m(s) φ_n(s) (upward, as φ_n
-is), so with I_M for a unit *downward* force
-
-    μ_n(x) = −ω_n² ∫ I_M(x; s) m(s) φ_n(s) ds                        (3)
-
-(the mode as the static response to its own inertial forces; Clough & Penzien,
-*Dynamics of Structures*, on modal stress resultants).
-The mass per length m(s) is one value per span (or one for the deck when the supports are
-unknown), either given or inferred by least squares from the orthonormality of the modes,
-
-    ∫ m(s) φ_n(s) φ_k(s) ds = δ_nk   for all n ≤ k,                   (4)
-
-and accepted only if it reproduces (4) to within :data:`ORTHONORMALITY_TOLERANCE`.  The
-integrals use 4-point Gauss–Legendre rules on every interval of ``x`` with the model's own
-interpolants (cubic Hermite φ, linear I_M), which they integrate exactly.
-
-Damping is modal (ζ_n per mode) or Rayleigh, C = a0 M + a1 K, which gives
-ζ_n = a0/(2ω_n) + a1 ω_n/2 (Chopra, *Dynamics of Structures*, §11.4) with a0, a1 from two anchor
-(frequency, ratio) pairs (:func:`rayleigh_damping_ratios`).
-
 Lanes carry their own ordinates (a torsional mode has opposite signs in two lanes), stored
 on one longitudinal grid shared by all lanes.  :class:`ModalBridge` holds the arrays that
 the solver needs; :meth:`ModalBridge.to_dataset` and :func:`from_dataset` convert to and
 from the xarray representation that is written to NetCDF.
+
+The mass-normalisation checks and moment shapes from influence lines are in
+:mod:`bridgevbi.bridge.normalisation`, Rayleigh damping in :mod:`bridgevbi.bridge.damping`.
 """
 
 from __future__ import annotations
@@ -59,36 +41,18 @@ from dataclasses import dataclass, field
 import numpy as np
 import xarray as xr
 
-from bridgevbi.errors import InputWarning, ScenarioError, warn_input
+from bridgevbi.errors import ScenarioError, warn_input
 
 RESPONSES = ("displacement", "bending_moment")
+
 
 #: Two stations closer than this [m] are the same station (a station given to 6 decimals
 #: in a text file still finds its influence line).
 STATION_TOLERANCE = 1e-6
 
-#: Largest |∫ m φ_n φ_k ds − δ_nk| accepted for a mass per length used in eq. (3).  The
-#: quadrature of finely sampled shapes reproduces (4) to 1e-6 (measured on the built-in
-#: beam exported to CSV); 1 % of the unit modal mass is the error of a mass that is right
-#: to 1 %, which then changes only the inertial correction of eq. (2) by 1 %.
-ORTHONORMALITY_TOLERANCE = 1e-2
-
-#: Plausible mass per length of a bridge deck [kg/m]: a footbridge has a few hundred, a
-#: multi-girder motorway deck some 10⁵.  Mass-normalised shapes imply m ≈ 2/(L max φ²).
-PLAUSIBLE_MASS_PER_LENGTH = (1e2, 1e6)
 
 #: Longest deck [m] accepted for a modal model; a 60 km deck is x in millimetres.
 LONGEST_DECK = 5000.0
-
-
-class ModalModelWarning(InputWarning):
-    """A modal model that runs but is probably not what the engineer meant (the command
-    line prints it as one line ``warning: <key>: <why>``)."""
-
-
-def warn_modal(key: str, message: str) -> None:
-    """Warn in one line ``key: message`` (the form of :class:`ScenarioError`)."""
-    warn_input(key, message, ModalModelWarning)
 
 
 _UNITS = {
@@ -104,6 +68,7 @@ _UNITS = {
     "x": "m",
     "influence_station": "m",
 }
+
 
 _DESCRIPTIONS = {
     "frequency": "natural frequency",
@@ -441,62 +406,6 @@ def _fmt(values) -> str:
     return ", ".join(f"{v:g}" for v in np.atleast_1d(values))
 
 
-# -- damping ------------------------------------------------------------------------------
-def rayleigh_coefficients(spec, key: str = "bridge.rayleigh_damping") -> tuple[float, float]:
-    """a0 [1/s] and a1 [s] of Rayleigh damping C = a0 M + a1 K from two anchors.
-
-    Solves ζ_i = a0/(2ω_i) + a1 ω_i/2 for i = 1, 2 (Chopra, *Dynamics of Structures*,
-    §11.4), ω_i = 2π f_i.
-
-    Parameters
-    ----------
-    spec : dict
-        ``{"frequencies": [f1, f2] [Hz], "ratios": [ζ1, ζ2] [-]}``.
-    """
-    if not isinstance(spec, dict) or set(spec) != {"frequencies", "ratios"}:
-        raise ScenarioError(key, "expected {frequencies: [f1, f2] [Hz], ratios: [z1, z2]}")
-    try:
-        f = np.asarray(spec["frequencies"], dtype=float)
-        z = np.asarray(spec["ratios"], dtype=float)
-    except (TypeError, ValueError):
-        raise ScenarioError(key, "frequencies and ratios must be lists of two numbers") from None
-    if f.shape != (2,) or not np.all(np.isfinite(f)) or np.any(f <= 0) or f[0] == f[1]:
-        raise ScenarioError(f"{key}.frequencies", f"expected two different positive "
-                                                  f"frequencies [Hz], got {f.tolist()}")
-    if z.shape != (2,) or not np.all(np.isfinite(z)) or np.any(z < 0) or np.any(z >= 1):
-        raise ScenarioError(f"{key}.ratios", f"expected two ratios in [0, 1), got {z.tolist()}")
-    w = 2.0 * np.pi * f
-    a0, a1 = np.linalg.solve(np.column_stack([0.5 / w, 0.5 * w]), z)
-    return float(a0), float(a1)
-
-
-def rayleigh_damping_ratios(frequency, spec, key: str = "bridge.rayleigh_damping") -> np.ndarray:
-    """Modal damping ratios ζ_n = a0/(2ω_n) + a1 ω_n/2 [-] of Rayleigh damping at the
-    natural ``frequency`` [Hz] (see :func:`rayleigh_coefficients`).
-
-    Ratios of 1 and more (overdamped high modes) are kept; a negative ratio, which a pair
-    of anchors with a0 < 0 or a1 < 0 gives outside them, is refused.
-    """
-    a0, a1 = rayleigh_coefficients(spec, key)
-    w = 2.0 * np.pi * np.asarray(frequency, dtype=float)
-    zeta = 0.5 * a0 / w + 0.5 * a1 * w
-    if np.any(zeta < 0):
-        n = int(np.flatnonzero(zeta < 0)[0])
-        raise ScenarioError(key, f"a0 = {a0:.4g} 1/s, a1 = {a1:.4g} s give a negative damping "
-                                 f"ratio {zeta[n]:.3g} for mode {n + 1} ({w[n] / (2 * np.pi):.3g} Hz); "
-                                 "choose anchors that bracket the modes used")
-    return zeta
-
-
-def with_rayleigh_damping(bridge: ModalBridge, spec, key="bridge.rayleigh_damping") -> ModalBridge:
-    """The model with Rayleigh damping (ratios replace the model's), coefficients in attrs."""
-    a0, a1 = rayleigh_coefficients(spec, key)
-    out = bridge.with_damping(rayleigh_damping_ratios(bridge.frequency, spec, key), key)
-    out.attrs.update({"damping": "Rayleigh C = a0 M + a1 K", "rayleigh_a0_per_s": a0,
-                      "rayleigh_a1_s": a1})
-    return out
-
-
 # -- supports and moments from influence lines ---------------------------------------------
 def detect_supports(x, mode_shape, rtol: float = 1e-9) -> np.ndarray | None:
     """Supports read off the modes: the stations where every mode of every lane vanishes
@@ -509,242 +418,6 @@ def detect_supports(x, mode_shape, rtol: float = 1e-9) -> np.ndarray | None:
     if not (zero[0] and zero[-1]):
         return None
     return np.asarray(x, float)[zero]
-
-
-def _gauss_rule(x):
-    """Gauss–Legendre points (4 per interval of ``x``): positions s, weights, interval i,
-    local coordinate t in (0, 1)."""
-    g, gw = np.polynomial.legendre.leggauss(4)
-    t = 0.5 * (g + 1.0)
-    h = np.diff(x)
-    s = (x[:-1, None] + h[:, None] * t[None, :]).ravel()
-    w = (h[:, None] * 0.5 * gw[None, :]).ravel()
-    i = np.repeat(np.arange(h.size), t.size)
-    return s, w, i, np.tile(t, h.size)
-
-
-def _span_index(bridge: ModalBridge, s) -> tuple[np.ndarray, int]:
-    """Span of each position ``s`` and the number of spans (one when supports unknown)."""
-    if bridge.supports is None or bridge.supports.size < 2:
-        return np.zeros(np.size(s), dtype=int), 1
-    n = bridge.supports.size - 1
-    return np.clip(np.searchsorted(bridge.supports, s, side="right") - 1, 0, n - 1), n
-
-
-def orthonormality_residual(bridge: ModalBridge, mass_per_span) -> float:
-    """max |∫ m φ_n φ_k ds − δ_nk| over the mode pairs of lane 0 (eq. 4), ``mass_per_span``
-    [kg/m] one value per span (or one)."""
-    s, w, _, _ = _gauss_rule(bridge.x)
-    span, _ = _span_index(bridge, s)
-    phi = bridge.shape_at(0, s)
-    m = np.broadcast_to(np.asarray(mass_per_span, float), (span.max() + 1,))[span]
-    gram = (phi * (w * m)[:, None]).T @ phi
-    return float(np.abs(gram - np.eye(bridge.n_modes)).max())
-
-
-def infer_mass_per_length(bridge: ModalBridge) -> np.ndarray:
-    """Mass per length [kg/m], one per span (or one), from eq. (4) by least squares over
-    the mode pairs n ≤ k of lane 0; one value for the deck when the pairs cannot tell the
-    spans apart."""
-    s, w, _, _ = _gauss_rule(bridge.x)
-    span, n_spans = _span_index(bridge, s)
-    phi = bridge.shape_at(0, s)
-    iu = np.triu_indices(bridge.n_modes)
-    # column p: ∫ over span p of φ_n φ_k, for every pair
-    a = np.stack([((phi * (w * (span == p))[:, None]).T @ phi)[iu] for p in range(n_spans)],
-                 axis=1)
-    target = np.eye(bridge.n_modes)[iu]
-    sol, _, rank, _ = np.linalg.lstsq(a, target, rcond=None)
-    if rank < n_spans:
-        sol = np.linalg.lstsq(a.sum(axis=1, keepdims=True), target, rcond=None)[0]
-    return np.asarray(sol, float)
-
-
-def with_moments_from_influence(bridge: ModalBridge, mass_per_length=None,
-                                key: str = "bridge.modal_file") -> ModalBridge:
-    """Add the modal moments μ_n at the influence stations from the moment influence lines
-    (eq. 3) to a model that has no moment shapes.
-
-    Parameters
-    ----------
-    mass_per_length : float or sequence, optional
-        m [kg/m], one value or one per span.  Default: inferred from eq. (4), refused
-        unless it reproduces (4) to :data:`ORTHONORMALITY_TOLERANCE`.  A given mass that
-        does not reproduce (4) gives a warning.
-    """
-    if bridge.mode_moment is not None or "bending_moment" not in bridge.influence:
-        return bridge
-    mkey = f"{key}.mass_per_length"
-    lanes_equal = all(
-        np.allclose(bridge.mode_shape[k], bridge.mode_shape[0], rtol=1e-9, atol=0)
-        and np.allclose(bridge.influence["bending_moment"][k],
-                        bridge.influence["bending_moment"][0], rtol=1e-9, atol=0)
-        for k in range(1, bridge.n_lanes))
-    if not lanes_equal:
-        raise ScenarioError(f"{key}.mode_moment", "moments from influence lines alone need a "
-                            "beam-like model (every lane with the same ordinates); this one has "
-                            "lanes that differ: give the moment shapes (mode_moment)")
-    _, n_spans = _span_index(bridge, bridge.x)
-    if mass_per_length is None:
-        mass = infer_mass_per_length(bridge)
-        source = "inferred from the orthonormality of the modes"
-    else:
-        mass = np.atleast_1d(np.asarray(mass_per_length, dtype=float))
-        if mass.size == 1:
-            mass = np.repeat(mass, n_spans)
-        if mass.shape != (n_spans,) or not np.all(np.isfinite(mass)):
-            raise ScenarioError(mkey, f"expected one value or one per span ({n_spans}) [kg/m], "
-                                      f"got {np.asarray(mass_per_length).tolist()}")
-        source = "given"
-    residual = orthonormality_residual(bridge, mass)
-    if np.any(mass <= 0) or not residual <= ORTHONORMALITY_TOLERANCE:
-        text = (f"with m = {_fmt(mass)} kg/m ({source}, one per span) the modes are orthonormal "
-                f"only to {residual:.2g} (max |phi^T M phi - I|, tolerance "
-                f"{ORTHONORMALITY_TOLERANCE:g})")
-        if mass_per_length is None:
-            raise ScenarioError(f"{key}.mode_moment", f"moments from influence lines need the "
-                                f"mass per length, and {text}; give the moment shapes "
-                                "(mode_moment) or mass_per_length")
-        warn_modal(mkey, f"{text}; the recovered moments are as uncertain")
-    s, w, i, t = _gauss_rule(bridge.x)
-    span, _ = _span_index(bridge, s)
-    phi = bridge.shape_at(0, s)                                 # (n_s, n_modes)
-    table = bridge.influence["bending_moment"][0]               # (n_infl, n_x)
-    il = table[:, i] * (1.0 - t) + table[:, i + 1] * t          # linear, as the model defines it
-    mu = -(bridge.circular_frequency**2) * ((il * (w * mass[span])) @ phi)
-    attrs = dict(bridge.attrs)
-    attrs.update({"mass_per_length_kg_m": ",".join(f"{v:.10g}" for v in mass),
-                  "mass_per_length_source": source,
-                  "moment_recovery": "modal moments at the influence stations from the moment "
-                                     "influence lines, mu_n = -omega_n^2 int I_M m phi_n ds"})
-    return bridge.replace(influence_mode_moment=np.repeat(mu[None], bridge.n_lanes, axis=0),
-                          attrs=attrs)
-
-
-def check_normalisation(x, mode_shape, key: str, modal_mass_given: bool) -> None:
-    """Warn when the shapes imply an implausible mass per length.
-
-    A mass-normalised shape of a deck of length L and mass m per length has
-    max |φ| ≈ √(2/(m L)) (exactly so for a sine), so m ≈ 2/(L max φ²); the median over the
-    modes outside :data:`PLAUSIBLE_MASS_PER_LENGTH` means the shapes are not
-    mass-normalised (e.g. unit-maximum shapes, m ≈ 2/L) or the modal masses are wrong.
-    """
-    length = float(x[-1] - x[0])
-    peak = np.abs(mode_shape).max(axis=(0, 1))
-    with np.errstate(divide="ignore"):
-        implied = float(np.median(2.0 / (length * peak**2)))
-    lo, hi = PLAUSIBLE_MASS_PER_LENGTH
-    if not lo <= implied <= hi:
-        hint = ("check modal_mass (in kg) and the shapes' scaling" if modal_mass_given else
-                "are they mass-normalised? if not, give modal_mass")
-        warn_modal(key, f"the mode shapes imply a mass per length of {implied:.3g} kg/m "
-                        f"(2/(L max phi^2)), outside {lo:g}..{hi:g} kg/m: {hint}")
-
-
-def _parse_numbers(value) -> np.ndarray | None:
-    """A list of numbers from an attribute (comma-separated string or numbers)."""
-    if value is None:
-        return None
-    if isinstance(value, str):
-        value = [v for v in value.replace(" ", "").split(",") if v]
-    try:
-        return np.atleast_1d(np.asarray(value, dtype=float))
-    except ValueError:
-        return None
-
-
-def from_dataset(ds: xr.Dataset, key: str = "modal_file", mass_per_length=None) -> ModalBridge:
-    """Build a :class:`ModalBridge` from its xarray representation (see ``to_dataset``).
-
-    ``modal_mass(mode)`` [kg], when present, divides the shapes, slopes and moments (so
-    that φᵀMφ = 1).  Supports come from the attribute ``supports_m`` (or ``spans_m``, span
-    lengths from ``x[0]``), or else from :func:`detect_supports`.  Without ``mode_moment``
-    but with moment influence lines, μ_n at the influence stations follows from
-    :func:`with_moments_from_influence` (mass per length from ``mass_per_length``, the
-    attribute ``mass_per_length_kg_m``, or inferred).
-    """
-    from bridgevbi.modal_io import spline_slopes, validate_modal_arrays
-
-    for required in ("frequency", "mode_shape", "x"):
-        if required not in ds.variables:
-            raise ScenarioError(key, f"missing variable {required!r}")
-    x = np.asarray(ds["x"].values, float)
-
-    def get(name, dims):
-        """Variable ``name`` with dims ``dims`` (a missing leading ``lane`` is added)."""
-        if name not in ds:
-            return None
-        var = ds[name]
-        if dims[0] == "lane" and "lane" not in var.dims:
-            var = var.expand_dims(lane=[0])
-        if set(var.dims) != set(dims):
-            raise ScenarioError(f"{key}.{name}", f"expected dimensions {dims} (or without "
-                                                 f"'lane'), got {var.dims}")
-        return np.asarray(var.transpose(*dims).values, float)
-
-    lxm = ("lane", "x", "mode")
-    shape = get("mode_shape", lxm)
-    modal_mass = get("modal_mass", ("mode",))
-    arrays = validate_modal_arrays(
-        x=x, frequency=get("frequency", ("mode",)), mode_shape=shape,
-        damping_ratio=get("damping_ratio", ("mode",)), modal_mass=modal_mass, key=key)
-    order = arrays["order"]
-    scale = 1.0 if modal_mass is None else 1.0 / np.sqrt(modal_mass[order])
-
-    def modal(name, dims, n_rows):
-        arr = get(name, dims)
-        if arr is None:
-            return None
-        want = (arrays["mode_shape"].shape[0], n_rows, order.size)
-        if arr.shape != want:
-            raise ScenarioError(f"{key}.{name}", f"expected shape {dims} = {want}, got {arr.shape}")
-        if not np.all(np.isfinite(arr)):
-            raise ScenarioError(f"{key}.{name}", "values must be finite")
-        return arr[..., order] * scale
-
-    slope = modal("mode_slope", lxm, x.size)
-    if slope is None:
-        slope = spline_slopes(arrays["x"], arrays["mode_shape"])
-    station = (np.asarray(ds["influence_station"].values, float)
-               if "influence_station" in ds.coords else None)
-    influence = {}
-    for resp in RESPONSES:
-        arr = get(f"influence_{resp}", ("lane", "influence_station", "x"))
-        if arr is not None:
-            influence[resp] = arr
-    from bridgevbi.modal_io import validate_influence
-
-    n_lanes = arrays["mode_shape"].shape[0]
-    station, influence = validate_influence(station, influence, x, n_lanes, key)
-    slopes = {}
-    for resp in influence:
-        arr = get(f"influence_slope_{resp}", ("lane", "influence_station", "x"))
-        if arr is not None:
-            slopes[resp] = validate_influence(station, {f"slope_{resp}": arr}, x, n_lanes,
-                                              key)[1][f"slope_{resp}"]
-    supports = _parse_numbers(ds.attrs.get("supports_m"))
-    if supports is None and _parse_numbers(ds.attrs.get("spans_m")) is not None:
-        supports = x[0] + np.concatenate([[0.0], np.cumsum(_parse_numbers(ds.attrs["spans_m"]))])
-    if supports is None:
-        supports = detect_supports(x, arrays["mode_shape"])
-    elif (supports.size < 2 or np.any(np.diff(supports) <= 0)
-          or supports[0] < x[0] - STATION_TOLERANCE or supports[-1] > x[-1] + STATION_TOLERANCE):
-        raise ScenarioError(f"{key}.supports_m", f"expected increasing supports [m] on the deck "
-                                                 f"[{x[0]:g}, {x[-1]:g}] m, got {_fmt(supports)}")
-    bridge = ModalBridge(
-        x=arrays["x"], frequency=arrays["frequency"], damping_ratio=arrays["damping_ratio"],
-        mode_shape=arrays["mode_shape"], mode_slope=slope,
-        mode_moment=modal("mode_moment", lxm, x.size),
-        influence_station=station, influence=influence, influence_slope=slopes,
-        influence_mode_moment=(modal("influence_mode_moment", ("lane", "influence_station", "mode"),
-                                     station.size) if station is not None else None),
-        supports=supports, name=str(ds.attrs.get("name", "imported")), attrs=dict(ds.attrs),
-    )
-    if bridge.influence_mode_moment is None:
-        if mass_per_length is None:
-            mass_per_length = _parse_numbers(ds.attrs.get("mass_per_length_kg_m"))
-        bridge = with_moments_from_influence(bridge, mass_per_length, key)
-    return bridge
 
 
 def hermite_interpolate(x, values, slopes, positions):

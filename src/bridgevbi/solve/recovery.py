@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from bridgevbi.bridge import ModalBridge
+from bridgevbi.bridge.modal import ModalBridge
 
 
 def contact_positions(front_position, direction, contact_offset, con_ptr):

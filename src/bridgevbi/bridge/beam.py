@@ -32,7 +32,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg
 
-from bridgevbi.bridge import ModalBridge
+from bridgevbi.bridge.modal import ModalBridge
 from bridgevbi.errors import ScenarioError, warn_input
 
 

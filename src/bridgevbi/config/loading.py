@@ -1,25 +1,22 @@
-"""Reading and checking a single-event scenario (YAML or dict).
+"""Reading YAML and loading a single-event scenario (YAML file or dict).
 
-The structure and ranges are checked against ``schemas/scenario.schema.json`` (which also
-documents every key with its units and default); what a schema cannot say (per-model
-parameters, road features, files) is checked by the module that uses it.  Every problem
-raises :class:`~bridgevbi.errors.ScenarioError` with the dotted key path.
+YAML is read strictly: UTF-8 only, duplicate keys refused, numbers in exponent notation
+(``2.1e11``) kept numbers, and a syntax error reported in one line with its position.  A
+scenario is then checked against ``schemas/scenario.schema.json``
+(:mod:`bridgevbi.config.schema`); what a schema cannot say (per-model parameters, road
+features, files) is checked by the module that uses it.  Every problem raises
+:class:`~bridgevbi.errors.ScenarioError` with the dotted key path.
 """
 
 from __future__ import annotations
 
 import copy
-import difflib
-import json
-import math
 import re
-from functools import lru_cache
-from importlib import resources
 from pathlib import Path
 
-import jsonschema
 import yaml
 
+from bridgevbi.config.schema import load_schema, validate_against_schema
 from bridgevbi.errors import ScenarioError
 
 
@@ -95,91 +92,6 @@ def read_yaml_checked(path, key: str) -> object:
         raise ScenarioError(key, f"{path} is not UTF-8 text (byte {exc.start}); save it as UTF-8") from None
     except yaml.YAMLError as exc:
         raise ScenarioError(key, f"{path} is not valid YAML: {one_line(exc)}") from None
-
-
-@lru_cache(maxsize=4)
-def load_schema(name: str = "scenario") -> dict:
-    """A JSON Schema shipped with the package."""
-    text = resources.files("bridgevbi").joinpath("schemas", f"{name}.schema.json").read_text()
-    return json.loads(text)
-
-
-def format_path(path) -> str:
-    """``['vehicles', 0, 'speed']`` → ``vehicles[0].speed``."""
-    out = ""
-    for part in path:
-        if isinstance(part, int):
-            out += f"[{part}]"
-        else:
-            out += ("." if out else "") + str(part)
-    return out
-
-
-def _finite_number(checker, instance) -> bool:
-    # JSON has no NaN or infinity, and `minimum`/`maximum` comparisons with NaN are
-    # false, so a NaN would pass every range check: a number must be finite
-    return (isinstance(instance, (int, float)) and not isinstance(instance, bool)
-            and math.isfinite(instance))
-
-
-def _finite_integer(checker, instance) -> bool:
-    return _finite_number(checker, instance) and float(instance).is_integer()
-
-
-#: Draft 2020-12 in which "number" and "integer" are finite.
-FiniteValidator = jsonschema.validators.extend(
-    jsonschema.Draft202012Validator,
-    type_checker=jsonschema.Draft202012Validator.TYPE_CHECKER.redefine_many(
-        {"number": _finite_number, "integer": _finite_integer}))
-
-
-def _deepest(error):
-    """The sub-error that says what is wrong, for errors of ``oneOf``/``anyOf`` (whose own
-    message, "is not valid under any of the given schemas", names neither key nor value)."""
-    while error.context:
-        # the alternative that got furthest, i.e. whose error is deepest in the instance;
-        # among equals the one that is not a type mismatch (the user meant that branch)
-        error = max(error.context, key=lambda e: (len(e.absolute_path), e.validator != "type"))
-    return error
-
-
-def _describe_value(value) -> str:
-    if isinstance(value, float) and not math.isfinite(value):
-        return str(value)
-    text = repr(value)
-    return text if len(text) <= 60 else text[:57] + "..."
-
-
-def validate_against_schema(data, schema: dict, root: str = "") -> None:
-    """Raise ScenarioError for the first (most specific) schema violation.
-
-    The error names the full key path (``root`` first) and says what is expected: the
-    value at fault, the allowed keys (and the closest one for a misspelt key), and the
-    key's description from the schema. Numbers must be finite (:data:`FiniteValidator`).
-    """
-    validator = FiniteValidator(schema)
-    errors = [_deepest(e) for e in validator.iter_errors(data)]
-    if not errors:
-        return
-    err = max(errors, key=lambda e: len(e.absolute_path))
-    path = ([root] if root else []) + list(err.absolute_path)
-    detail = err.message
-    if err.validator == "additionalProperties":
-        allowed = sorted(err.schema.get("properties", {}))
-        unknown = sorted(set(err.instance) - set(allowed)) if isinstance(err.instance, dict) else []
-        if unknown:
-            path = path + [unknown[0]]
-            close = difflib.get_close_matches(str(unknown[0]), allowed, n=1)
-            detail = f"unknown key{' (did you mean ' + repr(close[0]) + '?)' if close else ''}"
-        detail += f"; allowed keys: {allowed}"
-    elif err.validator == "enum":
-        detail = f"{_describe_value(err.instance)} is not one of {err.validator_value}"
-    elif err.validator == "type" and isinstance(err.instance, float) and not math.isfinite(err.instance):
-        detail = f"{err.instance} is not a finite number"
-    desc = err.schema.get("description")
-    if desc and err.validator not in ("additionalProperties", "required"):
-        detail += f" (expected: {desc})"
-    raise ScenarioError(format_path(path) or "scenario", detail)
 
 
 def read_mapping(source, key: str) -> tuple[dict, Path]:

@@ -1,0 +1,86 @@
+"""The bridge of a scenario's ``bridge`` section: a built-in beam or an imported model.
+
+A built-in ``beam`` is assembled and eigen-solved (:mod:`bridgevbi.bridge.beam`), a
+``modal_file`` read and validated (:mod:`bridgevbi.bridge.modal_import`); either may take
+Rayleigh damping (:mod:`bridgevbi.bridge.damping`).  Both are cached in the process, keyed
+by the section's values or by the file's (path, modification time, size), because a study
+solves hundreds of events on the same bridge.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+
+from bridgevbi.bridge.beam import beam_modal_model
+from bridgevbi.bridge.damping import with_rayleigh_damping
+from bridgevbi.bridge.modal import ModalBridge
+from bridgevbi.bridge.modal_import import load_modal_file
+from bridgevbi.errors import ScenarioError, warn_input
+
+
+def build_bridge(spec: dict, base_dir, n_lanes: int, stations=None) -> tuple[ModalBridge, list | None]:
+    """The modal model of ``spec`` (scenario ``bridge``) and the span lengths (beams).
+
+    ``stations`` [m], the output stations, become nodes of a built-in beam's mesh (exact
+    values there, :func:`bridgevbi.beam.beam_mesh`); without them the mesh has the
+    default stations, each span's midpoint, as nodes.
+    Damping: ``damping_ratio`` (per mode) or ``rayleigh_damping`` (two anchors), which
+    for a modal file replace the file's ratios.
+    """
+    n_modes = spec.get("modes", 10)
+    if "damping_ratio" in spec and "rayleigh_damping" in spec:
+        raise ScenarioError("bridge.rayleigh_damping", "give either damping_ratio or "
+                                                       "rayleigh_damping, not both")
+    if "modal_file" in spec:
+        bridge = _load_modal_cached(spec["modal_file"], base_dir)
+        if "modes" in spec and n_modes > bridge.n_modes:
+            warn_input("bridge.modes", f"{n_modes} modes asked for, the modal file holds "
+                                       f"{bridge.n_modes}: all {bridge.n_modes} are used")
+        bridge = bridge.truncated(min(n_modes, bridge.n_modes)) if "modes" in spec else bridge
+        if "damping_ratio" in spec:
+            bridge = bridge.with_damping(spec["damping_ratio"])
+        spans = None
+    else:
+        spans = list(spec["spans"])
+        extra = () if stations is None else _frozen(list(np.atleast_1d(stations)))
+        bridge = _cached_beam(_frozen(spans), _frozen(spec["flexural_rigidity"]),
+                              _frozen(spec["mass_per_length"]), int(n_modes),
+                              _frozen(spec.get("damping_ratio", 0.0)),
+                              float(spec.get("element_length", 0.5)), extra)
+    if "rayleigh_damping" in spec:
+        bridge = with_rayleigh_damping(bridge, spec["rayleigh_damping"])
+    return bridge.with_lanes(n_lanes), spans
+
+
+def _load_modal_cached(spec, base_dir):
+    """load_modal_file, read once per process for a NetCDF path (keyed by its path, size and
+    modification time, so an edited file is read again)."""
+    from pathlib import Path
+
+    if isinstance(spec, (str, Path)):
+        path = (Path(base_dir) / spec).resolve()
+        if path.is_file():
+            st = path.stat()
+            return _modal_netcdf(str(path), st.st_mtime_ns, st.st_size)
+    return load_modal_file(spec, base_dir)
+
+
+@lru_cache(maxsize=16)
+def _modal_netcdf(path, mtime_ns, size):
+    return load_modal_file(path, "/")
+
+
+def _frozen(value):
+    return tuple(float(v) for v in value) if isinstance(value, (list, tuple)) else float(value)
+
+
+@lru_cache(maxsize=16)
+def _cached_beam(spans, flexural_rigidity, mass_per_length, n_modes, damping_ratio, element_length,
+                 stations=()):
+    """The beam's modal model, computed once per process for a Monte Carlo study's many
+    events on the same bridge (the eigen-solve costs several times the time integration)."""
+    return beam_modal_model(list(spans), flexural_rigidity, mass_per_length, n_modes=n_modes,
+                            damping_ratio=damping_ratio, element_length=element_length,
+                            stations=stations)

@@ -1,0 +1,92 @@
+"""What a solver reads and what it returns.
+
+A :class:`Problem` is one event made of arrays (the bridge's frequencies, damping and mode
+shapes on a grid, each vehicle's position in time and its lane, the road elevation of every
+lane on a uniform grid); a :class:`SolverResult` holds the modal coordinates of the bridge,
+the vehicle DOFs and the contact forces at every step.  Units are SI throughout; the signs
+are those of :mod:`bridgevbi.bridge.modal` (deck displacement positive upward, contact
+force compression positive) and :mod:`bridgevbi.vehicles.model`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Problem:
+    """Everything the kernels need, as flat arrays.
+
+    Attributes (V vehicles, C contacts in all, n_t time steps)
+    ----------
+    time_step : float [s]
+    n_steps : int (number of time points, t = 0 … (n_steps−1) Δt)
+    grid_x, mode_shape, mode_slope, omega, zeta : bridge (see ModalBridge) [m], [kg^-1/2],
+        [kg^-1/2 m^-1], [rad/s], [-]
+    road_x0, road_dx, road_elevation : road grid start [m], spacing [m], (n_lanes, n_r) [m]
+    lane : (V,) int, front_position, front_velocity : (n_t, V) [m], [m/s] signed dx/dt,
+    direction : (V,) ±1, active : (n_t, V) bool
+    dof_ptr, con_ptr : (V+1,) int offsets of each vehicle's DOFs and contacts
+    contact_offset, contact_stiffness, contact_damping, static_force : (C,)
+
+    The vehicles' matrices are not stored here: the solvers take the list of
+    :class:`~bridgevbi.vehicles.VehicleModel` and flatten the blocks they need.
+    """
+
+    time_step: float
+    n_steps: int
+    grid_x: np.ndarray
+    mode_shape: np.ndarray
+    mode_slope: np.ndarray
+    omega: np.ndarray
+    zeta: np.ndarray
+    road_x0: float
+    road_dx: float
+    road_elevation: np.ndarray
+    lane: np.ndarray
+    front_position: np.ndarray
+    front_velocity: np.ndarray
+    direction: np.ndarray
+    active: np.ndarray
+    dof_ptr: np.ndarray
+    con_ptr: np.ndarray
+    contact_offset: np.ndarray
+    contact_stiffness: np.ndarray
+    contact_damping: np.ndarray
+    static_force: np.ndarray
+
+    @property
+    def n_modes(self) -> int:
+        return int(self.omega.size)
+
+    @property
+    def n_vehicles(self) -> int:
+        return int(self.lane.size)
+
+
+@dataclass(frozen=True)
+class SolverResult:
+    """Histories from a solver (n_t time points).
+
+    q, q_velocity, q_acceleration : (n_t, n_modes) modal coordinates [kg^1/2 m] and rates
+    z, z_velocity, z_acceleration : (n_t, n_dof_total) vehicle DOFs (NaN while inactive);
+        empty (n_t, 0) when vehicle histories were not kept
+    contact_force : (n_t, C) [N], compression positive, NaN while the vehicle is inactive
+    iterations : (n_t,) iterations per step (1 for the non-iterative methods)
+    wall_time : float [s] spent in the kernel
+    converged : (n_t,) bool, whether the step met the iterative method's tolerance (all
+        true for the non-iterative methods)
+    """
+
+    q: np.ndarray
+    q_velocity: np.ndarray
+    q_acceleration: np.ndarray
+    z: np.ndarray
+    z_velocity: np.ndarray
+    z_acceleration: np.ndarray
+    contact_force: np.ndarray
+    iterations: np.ndarray
+    wall_time: float
+    converged: np.ndarray | None = None

@@ -1,0 +1,184 @@
+"""Assembly of a planar vehicle model from bodies, axles and an optional fifth wheel.
+
+Matrices are assembled from per-axle and per-body parameters by one routine
+(:func:`assemble_planar_vehicle`): point displacements z_b + (x − x_b) θ_b on the bodies,
+spring energy ½ k δ², and, for an articulated vehicle, the fifth-wheel constraint
+eliminated by a transformation z_phys = T z (the trailer's bounce follows from the
+tractor's motion at the kingpin), so that M = Tᵀ M_phys T and K = Tᵀ K_phys T.  Nothing is
+typed in per model.
+
+The equations of motion and sign conventions are those of :mod:`bridgevbi.vehicles.model`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from bridgevbi.errors import ScenarioError
+from bridgevbi.vehicles.model import GRAVITY, VehicleModel
+
+
+@dataclass(frozen=True)
+class Body:
+    """A rigid body: mass [kg], pitch inertia about its centre of mass [kg m²] (None: no
+    pitch DOF, a point mass), and the position of its centre of mass ``x`` [m] forward of the
+    front axle (≤ 0)."""
+
+    mass: float
+    pitch_inertia: float | None
+    x: float
+    name: str = "body"
+
+
+@dataclass(frozen=True)
+class Axle:
+    """An axle (or a wheel set) at ``x`` [m] forward of the front axle, hung from ``body``.
+
+    ``mass`` 0 makes a massless wheel: the suspension then acts directly on the road and
+    the tyre parameters must be absent (zero).
+    """
+
+    x: float
+    body: int
+    mass: float
+    suspension_stiffness: float
+    suspension_damping: float
+    tyre_stiffness: float
+    tyre_damping: float
+
+
+def assemble_planar_vehicle(name, bodies, axles, kingpin=None, static_contact_force=None,
+                            key: str = "parameters"):
+    """Assemble M, C, K and the contact data of a planar vehicle.
+
+    Parameters
+    ----------
+    bodies : list of Body
+        One body (rigid truck) or two (tractor, semitrailer).
+    axles : list of Axle
+        Front to rear.
+    kingpin : float or None
+        Position [m] of the fifth wheel joining body 0 and body 1; required with two bodies.
+    static_contact_force : array or None
+        Static contact forces W [N].  None: from the gravity equilibrium of the model on a
+        flat rigid road (statically determinate vehicles: the statics; otherwise the
+        elastic distribution).  Given: spring preloads realise them; they must balance the
+        weight (checked).
+    key : str
+        The parameters' key, for errors: a centre of mass outside the axles (a static axle
+        load <= 0, the vehicle would tip) is refused.
+    """
+    nb = len(bodies)
+    labels_phys, m_phys = [], []
+    bounce_dof, pitch_dof = [], []
+    for b in bodies:
+        bounce_dof.append(len(labels_phys))
+        labels_phys.append(f"{b.name}_bounce")
+        m_phys.append(b.mass)
+        if b.pitch_inertia is None:
+            pitch_dof.append(None)
+        else:
+            pitch_dof.append(len(labels_phys))
+            labels_phys.append(f"{b.name}_pitch")
+            m_phys.append(b.pitch_inertia)
+    axle_dof = {}
+    for i, a in enumerate(axles):
+        if a.mass > 0:
+            axle_dof[i] = len(labels_phys)
+            labels_phys.append(f"axle_{i + 1}")
+            m_phys.append(a.mass)
+    n_phys = len(labels_phys)
+    m_phys = np.asarray(m_phys, float)
+
+    def body_point(b: int, x: float) -> np.ndarray:
+        d = np.zeros(n_phys)
+        d[bounce_dof[b]] = 1.0
+        if pitch_dof[b] is not None:
+            d[pitch_dof[b]] = x - bodies[b].x
+        elif abs(x - bodies[b].x) > 1e-12:
+            raise ValueError("a body without pitch can only carry axles at its centre of mass")
+        return d
+
+    K = np.zeros((n_phys, n_phys))
+    C = np.zeros((n_phys, n_phys))
+    A_rows, kc, cc = [], [], []
+    for i, a in enumerate(axles):
+        top = body_point(a.body, a.x)
+        if a.mass > 0:
+            bottom = np.zeros(n_phys)
+            bottom[axle_dof[i]] = 1.0
+            d = top - bottom
+            K += a.suspension_stiffness * np.outer(d, d)
+            C += a.suspension_damping * np.outer(d, d)
+            A_rows.append(bottom)
+            kc.append(a.tyre_stiffness)
+            cc.append(a.tyre_damping)
+        else:
+            A_rows.append(top)
+            kc.append(a.suspension_stiffness)
+            cc.append(a.suspension_damping)
+    A = np.array(A_rows)
+    kc = np.array(kc, float)
+    cc = np.array(cc, float)
+    K += A.T @ (kc[:, None] * A)
+    C += A.T @ (cc[:, None] * A)
+
+    # Constraint transformation z_phys = T z_gen.
+    if nb == 2:
+        if kingpin is None:
+            raise ScenarioError("parameters.kingpin_position", "required for a two-body vehicle")
+        zs = bounce_dof[1]
+        keep = [j for j in range(n_phys) if j != zs]
+        T = np.zeros((n_phys, n_phys - 1))
+        for col, j in enumerate(keep):
+            T[j, col] = 1.0
+        # trailer bounce: z_s = z_t + (x_k − x_t) θ_t − (x_k − x_s) θ_s
+        T[zs] = body_point(0, kingpin) @ T - (body_point(1, kingpin) - np.eye(n_phys)[zs]) @ T
+        labels = tuple(labels_phys[j] for j in keep)
+    elif nb == 1:
+        T = np.eye(n_phys)
+        labels = tuple(labels_phys)
+    else:
+        raise ValueError("one or two bodies supported")
+    M = T.T @ np.diag(m_phys) @ T
+    K = T.T @ K @ T
+    C = T.T @ C @ T
+    A = A @ T
+
+    translational = [j for j, lab in enumerate(labels_phys) if not lab.endswith("_pitch")]
+    gravity = np.zeros(n_phys)
+    gravity[translational] = -GRAVITY * m_phys[translational]
+    z_static = np.linalg.solve(K, T.T @ gravity)
+    w_elastic = -kc * (A @ z_static)
+    total_weight = GRAVITY * (sum(b.mass for b in bodies) + sum(a.mass for a in axles))
+    if static_contact_force is None:
+        W = w_elastic
+    else:
+        W = np.asarray(static_contact_force, float)
+        if W.shape != kc.shape or abs(W.sum() - total_weight) > 1e-6 * total_weight:
+            raise ScenarioError(f"{key}.axle_loads",
+                                f"axle loads sum to {W.sum():.1f} N but the masses weigh "
+                                f"{total_weight:.1f} N")
+    if np.any(W <= 0):
+        j = int(np.argmin(W))
+        raise ScenarioError(f"{key}.axle_offsets" if static_contact_force is None else f"{key}.axle_loads",
+                            f"the static load of axle {j + 1} would be {W[j]:.4g} N: the centre of "
+                            "mass must lie between the axles (offsets from it: positive forward, "
+                            "front axle first)")
+    return VehicleModel(
+        name=name,
+        dof_labels=labels,
+        mass=M,
+        damping=C,
+        stiffness=K,
+        contact_offset=np.array([a.x for a in axles], float),
+        contact_attachment=A,
+        contact_stiffness=kc,
+        contact_damping=cc,
+        static_contact_force=W,
+        physical_labels=tuple(labels_phys),
+        physical_mass=m_phys,
+        transformation=T,
+    )

@@ -1,0 +1,155 @@
+"""Vehicle models: planar multi-body spring–damper systems in physical coordinates.
+
+A vehicle is a set of rigid bodies (bounce z and pitch θ each, θ positive nose-up) and
+axles (hop z each), joined by linear suspension springs and dampers, standing on the road
+through linear tyre springs and dampers at its contact points.  All displacements are
+upward and measured from the static equilibrium on a flat rigid road, so gravity appears
+only through the static contact forces W_c.  The equations of motion (Lagrange; TVDUM
+paper eq. 1) are
+
+    M z̈ + C ż + K z = Aᵀ [k_t ⊙ u + c_t ⊙ u̇]                                   (1)
+
+where u_c is the upward displacement of the ground under contact c (road elevation plus
+deck deflection), A maps the vehicle DOFs to the lower end of each tyre spring, and K, C
+already contain the tyre terms Aᵀ diag(k_t) A and Aᵀ diag(c_t) A.  The contact force,
+compression positive, is
+
+    P_c = W_c − k_t,c (A z − u)_c − c_t,c (A ż − u̇)_c                            (2)
+
+A wheel loses contact when P_c ≤ 0; the linear model keeps the spring attached and the
+solver reports such steps instead of hiding them.
+
+Coordinates along the vehicle: x is measured forward from the front axle, so axles and the
+kingpin have x ≤ 0.  On the deck a contact sits at ``x_front + direction × offset``.
+
+Models are assembled by :mod:`bridgevbi.vehicles.assembly` and built by name in
+:mod:`bridgevbi.vehicles.builders`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+
+GRAVITY = 9.81
+"""Acceleration of gravity g [m/s²]."""
+
+
+@dataclass(frozen=True)
+class VehicleModel:
+    """Linear vehicle model ready for the solver.
+
+    Attributes
+    ----------
+    name : str
+        Model or database id.
+    dof_labels : tuple of str
+        One label per DOF, e.g. ``("body_bounce", "body_pitch", "axle_1", "axle_2")``.
+        Bounce and hop DOFs are [m] upward, pitch [rad] nose-up.
+    mass, damping, stiffness : ndarray (n_dof, n_dof)
+        [kg, kg m²], [N s/m], [N/m]; include the tyres (contact springs to the ground).
+    contact_offset : ndarray (n_contacts,)
+        Position of each tyre contact relative to the front axle [m], ≤ 0 (behind).
+    contact_attachment : ndarray (n_contacts, n_dof)
+        Row c gives the displacement of the lower end of tyre c from the DOFs (A in eq. 1).
+    contact_stiffness, contact_damping : ndarray (n_contacts,)
+        Tyre (or, for a massless wheel, suspension) stiffness [N/m] and damping [N s/m].
+    static_contact_force : ndarray (n_contacts,)
+        W_c [N], compression positive.
+    """
+
+    name: str
+    dof_labels: tuple
+    mass: np.ndarray
+    damping: np.ndarray
+    stiffness: np.ndarray
+    contact_offset: np.ndarray
+    contact_attachment: np.ndarray
+    contact_stiffness: np.ndarray
+    contact_damping: np.ndarray
+    static_contact_force: np.ndarray
+    physical_labels: tuple | None = None
+    physical_mass: np.ndarray | None = None
+    transformation: np.ndarray | None = None
+
+    @property
+    def n_dof(self) -> int:
+        return len(self.dof_labels)
+
+    @property
+    def n_contacts(self) -> int:
+        return int(self.contact_offset.size)
+
+    @property
+    def length(self) -> float:
+        """Distance from the front to the rear contact [m]."""
+        return float(-self.contact_offset.min()) if self.n_contacts else 0.0
+
+    @property
+    def gross_weight(self) -> float:
+        """Sum of the static contact forces [N]."""
+        return float(self.static_contact_force.sum())
+
+    def natural_frequencies(self):
+        """Undamped natural frequencies [Hz] on a rigid road, with mode shapes.
+
+        Returns
+        -------
+        frequency : ndarray (n_dof,)
+        modes : ndarray (n_dof, n_dof), columns mass-normalised
+        """
+        if self.n_dof == 0:
+            return np.zeros(0), np.zeros((0, 0))
+        w2, vec = scipy.linalg.eigh(self.stiffness, self.mass)
+        return np.sqrt(np.clip(w2, 0, None)) / (2 * np.pi), vec
+
+
+def characteristic_frequencies(model: VehicleModel) -> dict:
+    """Body-bounce, body-pitch and axle-hop frequencies of a vehicle [Hz].
+
+    Each mode is assigned to the DOF that holds the largest share of its kinetic energy
+    (m_j φ_j² in the physical coordinates, where the mass matrix is diagonal, so that the
+    trailer's bounce, eliminated by the fifth-wheel constraint, counts as bounce), summed by
+    kind: body bounce, body pitch, axle hop (the usual naming of truck modes, Cebon 1999,
+    ch. 3).
+
+    Returns
+    -------
+    dict
+        ``{"bounce": [...], "pitch": [...], "axle_hop": [...], "modes": [(f, kind), ...]}``
+    """
+    freq, vec = model.natural_frequencies()
+    out = {"bounce": [], "pitch": [], "axle_hop": [], "modes": []}
+    if model.physical_mass is not None:
+        labels, mass, T = model.physical_labels, model.physical_mass, model.transformation
+    else:
+        labels, mass, T = model.dof_labels, np.diag(model.mass), np.eye(model.n_dof)
+
+    def kind(label):
+        if "pitch" in label:
+            return "pitch"
+        if "axle" in label or "hop" in label:
+            return "axle_hop"
+        return "bounce"
+
+    kinds = np.array([kind(lab) for lab in labels])
+    for f, phi in zip(freq, vec.T):
+        energy = mass * (T @ phi) ** 2
+        share = {k: energy[kinds == k].sum() for k in ("bounce", "pitch", "axle_hop")}
+        k = max(share, key=share.get)
+        out["modes"].append((float(f), k))
+        out[k].append(float(f))
+    return out
+
+
+def as_moving_forces(model: VehicleModel) -> VehicleModel:
+    """The same axles as constant forces W_c (the ``moving_force`` solver method)."""
+    n = model.n_contacts
+    return VehicleModel(
+        name=model.name, dof_labels=(), mass=np.zeros((0, 0)), damping=np.zeros((0, 0)),
+        stiffness=np.zeros((0, 0)), contact_offset=model.contact_offset,
+        contact_attachment=np.zeros((n, 0)), contact_stiffness=np.zeros(n),
+        contact_damping=np.zeros(n), static_contact_force=model.static_contact_force,
+    )
