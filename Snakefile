@@ -32,4 +32,4 @@ rule all:
         f"{RESULTS}/histories.nc",
         rules.tables.output,
         rules.figures.output,
-        expand("results/events/{scenario}.nc", scenario=config["scenarios"]),
+        expand(f"{RESULTS_DIR}/events/{{scenario}}.nc", scenario=config["scenarios"]),

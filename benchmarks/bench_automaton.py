@@ -24,13 +24,13 @@ import numpy as np
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
-from bridgevbi.traffic.automaton import (  # noqa: E402
+from bridgevbi.traffic.automaton import (
     automaton_config,
     random_ring,
     run_ring,
     simulate_automaton,
 )
-from bridgevbi.traffic.smoothing import smooth_lane  # noqa: E402
+from bridgevbi.traffic.smoothing import smooth_lane
 
 DAY = 86_400
 
@@ -49,21 +49,35 @@ def kernel_only(cfg):
         rng = np.random.default_rng(child)
         klass = rng.choice(len(names), size=(cfg["lanes"], per_lane), p=shares / shares.sum())
         state = random_ring(n_cells, cfg["lanes"], cells[klass], vmax[klass], rng)
-        state = run_ring(state, cfg["warmup_steps"], cfg["braking_probability"],
-                         cfg["lane_change_probability"], rng, record=False).state
+        state = run_ring(
+            state,
+            cfg["warmup_steps"],
+            cfg["braking_probability"],
+            cfg["lane_change_probability"],
+            rng,
+            record=False,
+        ).state
         t0 = time.perf_counter()
-        run_ring(state, cfg["steps"], cfg["braking_probability"], cfg["lane_change_probability"],
-                 rng, record=True)
+        run_ring(
+            state, cfg["steps"], cfg["braking_probability"], cfg["lane_change_probability"], rng, record=True
+        )
         t += time.perf_counter() - t0
     return t
 
 
 def main():
     print(f"{platform.processor() or platform.machine()}, Python {platform.python_version()}")
-    simulate_automaton({"steps": 100})                                   # compile / load cache
+    simulate_automaton({"steps": 100})  # compile / load cache
     for density in (31.0, 15.0):
-        cfg = {"road_length": 1000.0, "lanes": 2, "directions": [1, -1], "density": density,
-               "steps": DAY, "warmup_steps": 1000, "seed": 1}
+        cfg = {
+            "road_length": 1000.0,
+            "lanes": 2,
+            "directions": [1, -1],
+            "density": density,
+            "steps": DAY,
+            "warmup_steps": 1000,
+            "seed": 1,
+        }
         kernel = min(kernel_only(cfg) for _ in range(3))
         full, res = np.inf, None
         for _ in range(3):
@@ -76,25 +90,30 @@ def main():
         sites = 2 * 2 * n_cells
         flow = np.mean(list(res.flow.values()))
         changes = sum(int(v.sum()) for v in res.lane_changes.values())
-        print(f"density {density:g} veh/km/lane: {n_veh} vehicles, mean speed "
-              f"{df.speed_mps.mean():.1f} m/s, flow {flow:.3f} veh/cell/step, "
-              f"{changes} lane changes in the day")
-        print(f"  one day (86 400 s): kernel {kernel:.2f} s, with the table ({len(df):,} rows) "
-              f"{full:.2f} s")
-        print(f"  {n_veh * DAY / kernel / 1e6:.1f} million vehicle updates/s, "
-              f"{sites * DAY / kernel / 1e6:.1f} million cell updates/s (kernel); "
-              f"{n_veh * DAY / full / 1e6:.1f} and {sites * DAY / full / 1e6:.1f} million/s "
-              f"with the table")
+        print(
+            f"density {density:g} veh/km/lane: {n_veh} vehicles, mean speed "
+            f"{df.speed_mps.mean():.1f} m/s, flow {flow:.3f} veh/cell/step, "
+            f"{changes} lane changes in the day"
+        )
+        print(f"  one day (86 400 s): kernel {kernel:.2f} s, with the table ({len(df):,} rows) {full:.2f} s")
+        print(
+            f"  {n_veh * DAY / kernel / 1e6:.1f} million vehicle updates/s, "
+            f"{sites * DAY / kernel / 1e6:.1f} million cell updates/s (kernel); "
+            f"{n_veh * DAY / full / 1e6:.1f} and {sites * DAY / full / 1e6:.1f} million/s "
+            f"with the table"
+        )
     # smoothing for the engine: a two-minute event window of the busy traffic, both directions
     busy = simulate_automaton({"road_length": 1000.0, "density": 31.0, "steps": 400, "seed": 1})
     df = busy.trajectories
     window = df[(df.time_s >= 200) & (df.time_s <= 320)]
-    smooth_lane(_direction(window, 1, df.attrs))                         # compile / load cache
+    smooth_lane(_direction(window, 1, df.attrs))  # compile / load cache
     t0 = time.perf_counter()
     for d in (1, -1):
         smooth_lane(_direction(window, d, df.attrs))
-    print(f"smoothing 120 s of the busy traffic (2 x 62 vehicles, dt_out 0.1 s): "
-          f"{time.perf_counter() - t0:.2f} s")
+    print(
+        f"smoothing 120 s of the busy traffic (2 x 62 vehicles, dt_out 0.1 s): "
+        f"{time.perf_counter() - t0:.2f} s"
+    )
 
 
 def _direction(df, d, attrs):

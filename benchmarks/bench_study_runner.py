@@ -23,10 +23,15 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 import numpy as np  # noqa: E402
 
 from bridgevbi.study import run_samples  # noqa: E402
-from bridgevbi.study.runner import timing_line  # noqa: E402
+from bridgevbi.study.timing import timing_line  # noqa: E402
 
-BRIDGE = {"spans": [40.0, 40.0, 40.0], "flexural_rigidity": 1.5e11, "mass_per_length": 2.4e4,
-          "modes": 20, "damping_ratio": 0.02}
+BRIDGE = {
+    "spans": [40.0, 40.0, 40.0],
+    "flexural_rigidity": 1.5e11,
+    "mass_per_length": 2.4e4,
+    "modes": 20,
+    "damping_ratio": 0.02,
+}
 
 
 def events(n: int, seed: int = 1):
@@ -36,11 +41,15 @@ def events(n: int, seed: int = 1):
     for _ in range(n):
         truck = f"M{rng.integers(1, 8)}"
         speed = float(rng.uniform(15.0, 30.0))
-        scenarios.append({"bridge": BRIDGE,
-                          "vehicles": [{"model": truck, "speed": speed, "position": -30.0}],
-                          "road": {"approach_length": 30.0, "roughness": "B"},
-                          "solver": {"time_step": 0.005},
-                          "output": {"vehicle_response": False}})
+        scenarios.append(
+            {
+                "bridge": BRIDGE,
+                "vehicles": [{"model": truck, "speed": speed, "position": -30.0}],
+                "road": {"approach_length": 30.0, "roughness": "B"},
+                "solver": {"time_step": 0.005},
+                "output": {"vehicle_response": False},
+            }
+        )
         metadata.append({"event_type": "single", "vehicle": truck, "road_class": "B", "speed": speed})
     return scenarios, metadata
 
@@ -54,25 +63,46 @@ def main():
     args = ap.parse_args()
 
     scenarios, metadata = events(args.samples)
-    print(f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}; "
-          f"{args.samples} events, 3 x 40 m, 20 modes, dt 0.005 s, one M1-M7 truck, class-B road")
+    print(
+        f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}; "
+        f"{args.samples} events, 3 x 40 m, 20 modes, dt 0.005 s, one M1-M7 truck, class-B road"
+    )
     runs = [("dask", args.workers)] + ([("in-process", 1)] if args.serial else [])
     for label, workers in runs:
         with tempfile.TemporaryDirectory(prefix="bench_study_") as tmp:
-            ds = run_samples(scenarios, tmp, chunk_size=args.chunk_size, n_workers=workers,
-                             metadata=metadata, seed=2024, log=lambda _line: None)
+            ds = run_samples(
+                scenarios,
+                tmp,
+                chunk_size=args.chunk_size,
+                n_workers=workers,
+                metadata=metadata,
+                seed=2024,
+                log=lambda _line: None,
+            )
         a = ds.attrs
         per = 1e3 / args.samples
         print(f"\n{label}, {workers} worker(s), chunks of {args.chunk_size}:")
         print(f"  throughput              {a['throughput_samples_per_s']:8.2f} samples/s")
-        print(f"  solve stage wall time   {a['solve_wall_time_s']:8.2f} s "
-              f"({a['worker_slots']} x that = {a['worker_slots'] * a['solve_wall_time_s']:.2f} core-s)")
-        print(f"  in simulate()           {a['simulate_time_s']:8.2f} s  ({per * a['simulate_time_s']:.1f} ms/sample)")
-        print(f"    of which kernel       {a['kernel_time_s']:8.2f} s  ({per * a['kernel_time_s']:.1f} ms/sample)")
-        print(f"  outside simulate()      {100 * a['outside_simulate_share']:8.1f} % of the core time "
-              f"(dask, I/O, aggregation, idle)")
-        print(f"  median DAF_w / DAF_M    {float(ds.daf_displacement.median()):.3f} / "
-              f"{float(ds.daf_bending_moment.median()):.3f}")
+        print(
+            f"  solve stage wall time   {a['solve_wall_time_s']:8.2f} s "
+            f"({a['worker_slots']} x that = {a['worker_slots'] * a['solve_wall_time_s']:.2f} core-s)"
+        )
+        print(
+            f"  in simulate()           {a['simulate_time_s']:8.2f} s  "
+            f"({per * a['simulate_time_s']:.1f} ms/sample)"
+        )
+        print(
+            f"    of which kernel       {a['kernel_time_s']:8.2f} s  ({per * a['kernel_time_s']:.1f} "
+            "ms/sample)"
+        )
+        print(
+            f"  outside simulate()      {100 * a['outside_simulate_share']:8.1f} % of the core time "
+            f"(dask, I/O, aggregation, idle)"
+        )
+        print(
+            f"  median DAF_w / DAF_M    {float(ds.daf_displacement.median()):.3f} / "
+            f"{float(ds.daf_bending_moment.median()):.3f}"
+        )
         print("  " + timing_line(a))
 
 

@@ -46,14 +46,14 @@ from scipy.integrate import solve_ivp
 
 __all__ = [
     "GRAVITY",
-    "simply_supported_frequencies",
-    "fryba_speed_parameter",
-    "static_midspan_deflection_point_load",
-    "fryba_moving_force_displacement",
-    "sprung_mass_on_beam",
     "continuous_beam_frequencies",
-    "influence_line_pycba",
+    "fryba_moving_force_displacement",
+    "fryba_speed_parameter",
     "influence_line_closed_form_simply_supported",
+    "influence_line_pycba",
+    "simply_supported_frequencies",
+    "sprung_mass_on_beam",
+    "static_midspan_deflection_point_load",
 ]
 
 #: Gravitational acceleration used by the sprung-mass reference [m/s^2].
@@ -740,7 +740,7 @@ def influence_line_pycba(spans, flexural_rigidity, station, positions, response,
     numpy.ndarray
         Influence ordinates, shape of ``positions``: [m/N] or [N m/N].
     """
-    import pycba
+    import pycba  # deferred: pycba imports matplotlib (1.6 s), needed only for influence lines
 
     key = {"displacement": "D", "bending_moment": "M"}.get(response)
     if key is None:
@@ -761,9 +761,7 @@ def influence_line_pycba(spans, flexural_rigidity, station, positions, response,
     return out.reshape(pos.shape)
 
 
-def influence_line_closed_form_simply_supported(
-    length, flexural_rigidity, station, positions, response
-):
+def influence_line_closed_form_simply_supported(length, flexural_rigidity, station, positions, response):
     r"""Closed-form static influence line of a simply supported beam.
 
     Unit downward force at ``a`` (``b = L - a``), section at ``x``.

@@ -55,12 +55,12 @@ def test_maximum_flow_vmax5_p05():
 @pytest.mark.parametrize("rho", [0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 0.9])
 def test_deterministic_flow_is_exact_at_every_step(rho):
     L, vmax = 1000, 5
-    n = int(round(rho * L))
+    n = round(rho * L)
     rng = np.random.default_rng(3)
     state = random_ring(L, 1, [np.ones(n, int)], [np.full(n, vmax)], rng)
     warm = run_ring(state, 2000, 0.0, 0.0, rng, record=False)
     run = run_ring(warm.state, 500, 0.0, 0.0, rng, record=True)
-    per_step = run.speed[1:].sum(axis=1) / L          # flow of each step [veh/cell/step]
+    per_step = run.speed[1:].sum(axis=1) / L  # flow of each step [veh/cell/step]
     exact = min(vmax * n, L - n) / L
     assert np.max(np.abs(per_step - exact)) <= EXACT
     assert run.speed_sum / (L * run.steps) == pytest.approx(exact, abs=EXACT)
@@ -111,7 +111,7 @@ def test_no_two_vehicles_ever_share_a_cell(lanes):
     state = random_ring(n_cells, lanes, cells, vmax, rng)
     run = run_ring(state, 3000, 0.3, 0.8, rng, record=True)
     assert run.collisions == 0
-    assert run.lane_changes.sum() > 500                      # the sub-step was exercised
+    assert run.lane_changes.sum() > 500  # the sub-step was exercised
     cell = run.unwrapped % n_cells
     after_move = _occupancy_counts(cell, run.lane, state.cells, n_cells, lanes)
     after_change = _occupancy_counts(cell[:-1], run.lane[1:], state.cells, n_cells, lanes)
@@ -142,12 +142,21 @@ def test_lane_changes_mirror_identical():
 def test_lane_use_and_changes_symmetric_in_the_long_run():
     # three lanes: entering the middle lane from either side, and leaving it to either side,
     # happen equally often; Poisson counts n1, n2 agree within 4 sqrt(n1 + n2)
-    res = simulate_automaton({"lanes": 3, "road_length": 1500, "density": 25, "steps": 20_000,
-                              "warmup_steps": 500, "directions": [1], "seed": 4})
+    res = simulate_automaton(
+        {
+            "lanes": 3,
+            "road_length": 1500,
+            "density": 25,
+            "steps": 20_000,
+            "warmup_steps": 500,
+            "directions": [1],
+            "seed": 4,
+        }
+    )
     lc = res.lane_changes[1]
     for n1, n2 in ((lc[0, 1], lc[2, 1]), (lc[1, 0], lc[1, 2])):
         assert n1 > 1000 and abs(n1 - n2) <= 4 * np.sqrt(n1 + n2)
-    assert lc[0, 2] == 0 and lc[2, 0] == 0                   # one lane at a time
+    assert lc[0, 2] == 0 and lc[2, 0] == 0  # one lane at a time
     # two lanes, all vehicles starting in lane 0: after the warm-up half of the vehicles
     # are in each lane on average (the occupancy of a lane scatters by a few vehicles, so
     # its time average over 5000 steps is within 0.05 of one half)
@@ -171,26 +180,34 @@ def test_rickert_conditions_one_step():
     # other lane's gap ahead 3 = v + 1 is not larger than l_o = v + 1 -> stays
     assert list(step([10, 12, 14], [0, 0, 1], [2, 0, 0])) == [0, 0, 1]
     # gap ahead 4 > 3 -> changes
-    assert list(step([10, 12, 15], [0, 0, 1], [2, 0, 0]))[0] == 1
+    assert step([10, 12, 15], [0, 0, 1], [2, 0, 0])[0] == 1
     # safety: a vehicle 5 empty cells behind in the other lane (gap_back = v_max = 5 is not
     # larger than l_o,back = v_max) -> stays; 6 empty cells -> changes
-    assert list(step([10, 12, 4], [0, 0, 1], [2, 0, 0]))[0] == 0
-    assert list(step([10, 12, 3], [0, 0, 1], [2, 0, 0]))[0] == 1
+    assert step([10, 12, 4], [0, 0, 1], [2, 0, 0])[0] == 0
+    assert step([10, 12, 3], [0, 0, 1], [2, 0, 0])[0] == 1
     # incentive: gap ahead 3 = v + 1 is enough in its own lane -> stays
-    assert list(step([10, 14], [0, 0], [2, 0]))[0] == 0
+    assert step([10, 14], [0, 0], [2, 0])[0] == 0
     # a vehicle beside it (same cell in the other lane) blocks the change
-    assert list(step([10, 12, 10], [0, 0, 1], [2, 0, 0]))[0] == 0
+    assert step([10, 12, 10], [0, 0, 1], [2, 0, 0])[0] == 0
 
 
 def test_conservation_output_and_units():
     cfg = {"road_length": 600, "density": 30, "steps": 300, "warmup_steps": 100, "seed": 2}
     res = simulate_automaton(cfg)
     df = res.trajectories
-    assert list(df.columns) == ["time_s", "vehicle_id", "direction", "lane", "position_m", "cell",
-                                "speed_mps", "class"]
+    assert list(df.columns) == [
+        "time_s",
+        "vehicle_id",
+        "direction",
+        "lane",
+        "position_m",
+        "cell",
+        "speed_mps",
+        "class",
+    ]
     assert res.collisions == 0
     L, dx = df.attrs["road_length"], df.attrs["cell_length"]
-    assert L == 80 * 7.5                                      # 600 m = 80 cells
+    assert L == 80 * 7.5  # 600 m = 80 cells
     per_lane = round(30 * L / 1000)
     for direction in (1, -1):
         part = df[df.direction == direction]
@@ -199,9 +216,10 @@ def test_conservation_output_and_units():
         assert (counts == 2 * per_lane).all() and len(counts) == 301
         # class mix by largest remainder: 20/30/50 % of 36 vehicles -> 7/11/18
         mix = part[part.time_s == 0]["class"].value_counts()
-        assert mix.to_dict() == dict(zip(["heavy_truck", "light_truck", "car"],
-                                         class_counts([0.2, 0.3, 0.5], 2 * per_lane)))
-    assert df.vehicle_id.nunique() == 4 * per_lane            # ids unique over directions
+        assert mix.to_dict() == dict(
+            zip(["heavy_truck", "light_truck", "car"], class_counts([0.2, 0.3, 0.5], 2 * per_lane))
+        )
+    assert df.vehicle_id.nunique() == 4 * per_lane  # ids unique over directions
     for _, g in df.groupby("vehicle_id"):
         step = np.diff(g.position_m.to_numpy())
         # unwrapped front: monotone, whole cells, speed = displacement of the step / Δt
@@ -237,24 +255,33 @@ def test_defaults_from_schema():
     cfg = automaton_config({})
     assert cfg["cell_length"] == 7.5 and cfg["lanes"] == 2 and cfg["directions"] == [1, -1]
     assert cfg["time_step"] == 1.0 and cfg["seed"] == 0
-    assert {k: c["cells"] for k, c in cfg["classes"].items()} == \
-        {"heavy_truck": 2, "light_truck": 1, "car": 1}
+    assert {k: c["cells"] for k, c in cfg["classes"].items()} == {
+        "heavy_truck": 2,
+        "light_truck": 1,
+        "car": 1,
+    }
     assert [c["share"] for c in cfg["classes"].values()] == [0.2, 0.3, 0.5]
 
 
-@pytest.mark.parametrize("config, key, words", [
-    ({"lanes": 0}, "automaton.lanes", "minimum"),
-    ({"lanes": 2.5}, "automaton.lanes", "integer"),
-    ({"braking_probability": 1.5}, "automaton.braking_probability", "maximum"),
-    ({"density": 31, "vehicles_per_lane": 3}, "automaton.vehicles_per_lane", "either"),
-    ({"classes": {"car": {"share": 1.0, "length": 4.5}}}, "automaton.classes.car", "vmax"),
-    ({"classes": {"car": {"share": 1.0, "length": 4.5, "vmax": 0}}},
-     "automaton.classes.car.vmax", "minimum"),
-    ({"classes": {"car": {"share": 0.0, "length": 4.5, "vmax": 3}}}, "automaton.classes", "share"),
-    ({"directions": [1, 1]}, "automaton.directions", "unique"),
-    ({"road_length": 5}, "automaton.road_length", "two cells"),
-    ({"cell_lenght": 7.5}, "automaton.cell_lenght", "allowed keys"),
-])
+@pytest.mark.parametrize(
+    "config, key, words",
+    [
+        ({"lanes": 0}, "automaton.lanes", "minimum"),
+        ({"lanes": 2.5}, "automaton.lanes", "integer"),
+        ({"braking_probability": 1.5}, "automaton.braking_probability", "maximum"),
+        ({"density": 31, "vehicles_per_lane": 3}, "automaton.vehicles_per_lane", "either"),
+        ({"classes": {"car": {"share": 1.0, "length": 4.5}}}, "automaton.classes.car", "vmax"),
+        (
+            {"classes": {"car": {"share": 1.0, "length": 4.5, "vmax": 0}}},
+            "automaton.classes.car.vmax",
+            "minimum",
+        ),
+        ({"classes": {"car": {"share": 0.0, "length": 4.5, "vmax": 3}}}, "automaton.classes", "share"),
+        ({"directions": [1, 1]}, "automaton.directions", "unique"),
+        ({"road_length": 5}, "automaton.road_length", "two cells"),
+        ({"cell_lenght": 7.5}, "automaton.cell_lenght", "allowed keys"),
+    ],
+)
 def test_bad_config_names_the_key(config, key, words):
     with pytest.raises(ScenarioError) as err:
         automaton_config(config)

@@ -11,11 +11,21 @@ from bridgevbi.cli import main
 
 GOOD = {
     "bridge": {"spans": [20.0], "flexural_rigidity": 5e9, "mass_per_length": 4000.0, "modes": 4},
-    "vehicles": [{"model": "quarter_car",
-                  "parameters": {"sprung_mass": 4000.0, "unsprung_mass": 400.0,
-                                 "suspension_stiffness": 4e5, "suspension_damping": 1e4,
-                                 "tyre_stiffness": 2e6, "tyre_damping": 1e3},
-                  "speed": 20.0, "position": -10.0}],
+    "vehicles": [
+        {
+            "model": "quarter_car",
+            "parameters": {
+                "sprung_mass": 4000.0,
+                "unsprung_mass": 400.0,
+                "suspension_stiffness": 4e5,
+                "suspension_damping": 1e4,
+                "tyre_stiffness": 2e6,
+                "tyre_damping": 1e3,
+            },
+            "speed": 20.0,
+            "position": -10.0,
+        }
+    ],
     "road": {"approach_length": 10.0, "roughness": "B"},
 }
 
@@ -47,9 +57,11 @@ def test_invalid_scenario_exits_2_and_writes_nothing(tmp_path):
     bad = yaml.safe_load(yaml.safe_dump(GOOD))
     bad["vehicles"][0]["parameters"]["tyre_stiffness"] = -1.0
     out = tmp_path / "event.nc"
-    proc = subprocess.run([sys.executable, "-m", "bridgevbi.cli", "simulate",
-                           str(_write(tmp_path, bad)), "-o", str(out)],
-                          capture_output=True, text=True)
+    proc = subprocess.run(
+        [sys.executable, "-m", "bridgevbi.cli", "simulate", str(_write(tmp_path, bad)), "-o", str(out)],
+        capture_output=True,
+        text=True,
+    )
     assert proc.returncode == 2
     assert "vehicles[0].parameters.tyre_stiffness" in proc.stderr
     assert "Traceback" not in proc.stderr
@@ -79,17 +91,18 @@ def test_summary_prints_the_signed_peak_moment_at_a_pier(tmp_path, capsys):
     L = 20.0
     scenario = {
         "bridge": {"spans": [L, L], "flexural_rigidity": 5e9, "mass_per_length": 4000.0, "modes": 6},
-        "vehicles": [{"model": "moving_force", "parameters": {"load": 100e3},
-                      "speed": 5.0, "position": -1.0}],
+        "vehicles": [
+            {"model": "moving_force", "parameters": {"load": 100e3}, "speed": 5.0, "position": -1.0}
+        ],
         "road": {"approach_length": 1.0, "roughness": "none"},
         "solver": {"method": "moving_force", "time_step": 0.002},
         "output": {"stations": [L]},
     }
     assert main(["simulate", str(_write(tmp_path, scenario))]) == 0
-    line = [ln for ln in capsys.readouterr().out.splitlines() if ln.startswith("station")][0]
+    line = next(ln for ln in capsys.readouterr().out.splitlines() if ln.startswith("station"))
     moment = float(line.split("peak moment")[1].split("kN m")[0])
     static = float(line.split("hogging (static")[1].split("kN m")[0])
     assert moment < 0 and static < 0, line
     expected = -100e3 * L / (6 * np.sqrt(3)) / 1e3
     assert static == pytest.approx(expected, rel=0.01), line
-    assert abs(moment) == pytest.approx(abs(static), rel=0.05), line   # crawl: DAF ~ 1
+    assert abs(moment) == pytest.approx(abs(static), rel=0.05), line  # crawl: DAF ~ 1

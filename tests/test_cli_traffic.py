@@ -22,11 +22,16 @@ def test_traffic_then_events(tmp_path, capsys):
     assert summary["n_vehicles"].sum() == len(table)
     assert "events from 100 vehicles" in capsys.readouterr().out
     platoons = tmp_path / "platoons.parquet"
-    assert main(["events", str(table_path), "--bridge-length", "40", "-o", str(platoons), "--platoon", "30"]) == 0
+    assert (
+        main(["events", str(table_path), "--bridge-length", "40", "-o", str(platoons), "--platoon", "30"])
+        == 0
+    )
     summary = read_frame(tmp_path / "platoons_summary.csv")
     assert list(summary["n_vehicles"]) == [30, 30, 30] and set(summary["event_type"]) == {"platoon"}
     capsys.readouterr()
-    assert main(["events", str(table_path), "--bridge-length", "40", "-o", str(platoons), "--platoon", "0"]) == 2
+    assert (
+        main(["events", str(table_path), "--bridge-length", "40", "-o", str(platoons), "--platoon", "0"]) == 2
+    )
     assert "vehicles_per_event" in capsys.readouterr().err
 
 
@@ -49,9 +54,11 @@ def test_bad_traffic_config_names_the_key(tmp_path, capsys):
 
 def test_wim_import(tmp_path, capsys):
     csv = tmp_path / "wim.csv"
-    csv.write_text("timestamp,lane,direction,speed,axle_spacings,axle_loads\n"
-                   "2024-05-01T08:00:00,0,1,20.0,3.6;1.35,40;50;45\n"
-                   "2024-05-01T08:00:04,0,1,oops,3.9,30;70\n")
+    csv.write_text(
+        "timestamp,lane,direction,speed,axle_spacings,axle_loads\n"
+        "2024-05-01T08:00:00,0,1,20.0,3.6;1.35,40;50;45\n"
+        "2024-05-01T08:00:04,0,1,oops,3.9,30;70\n"
+    )
     out = tmp_path / "wim.parquet"
     assert main(["wim", str(csv), "-o", str(out)]) == 2
     assert "line 3" in capsys.readouterr().err

@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from bridgevbi.bridge.beam import beam_modal_model
 from bridgevbi.errors import ScenarioError
 from bridgevbi.study import codes
 from bridgevbi.study.codes import (
@@ -21,16 +22,20 @@ from bridgevbi.study.codes import (
 
 # ----------------------------------------------------------------------------- AASHTO LRFD
 
-@pytest.mark.parametrize("limit_state, component, expected", [
-    ("strength", "other", 1.33),
-    ("service", "other", 1.33),
-    ("extreme_event", "other", 1.33),
-    ("fatigue", "other", 1.15),
-    ("fracture", "other", 1.15),
-    ("Fatigue and fracture", "other", 1.15),
-    ("strength", "deck_joint", 1.75),
-    ("fatigue", "deck joint", 1.75),
-])
+
+@pytest.mark.parametrize(
+    "limit_state, component, expected",
+    [
+        ("strength", "other", 1.33),
+        ("service", "other", 1.33),
+        ("extreme_event", "other", 1.33),
+        ("fatigue", "other", 1.15),
+        ("fracture", "other", 1.15),
+        ("Fatigue and fracture", "other", 1.15),
+        ("strength", "deck_joint", 1.75),
+        ("fatigue", "deck joint", 1.75),
+    ],
+)
 def test_aashto_table_3_6_2_1_1(limit_state, component, expected):
     assert aashto_lrfd_daf(limit_state, component) == pytest.approx(expected, abs=1e-12)
 
@@ -47,13 +52,16 @@ def test_aashto_buried_component():
     assert aashto_lrfd_daf(burial_depth=5.0) == 1.0
 
 
-@pytest.mark.parametrize("kwargs, key", [
-    ({"limit_state": "ultimate"}, "limit_state"),
-    ({"component": "bearing"}, "component"),
-    ({"burial_depth": -1.0}, "burial_depth"),
-    ({"burial_depth": float("nan")}, "burial_depth"),
-    ({"component": "deck_joint", "burial_depth": 1.0}, "burial_depth"),
-])
+@pytest.mark.parametrize(
+    "kwargs, key",
+    [
+        ({"limit_state": "ultimate"}, "limit_state"),
+        ({"component": "bearing"}, "component"),
+        ({"burial_depth": -1.0}, "burial_depth"),
+        ({"burial_depth": float("nan")}, "burial_depth"),
+        ({"component": "deck_joint", "burial_depth": 1.0}, "burial_depth"),
+    ],
+)
 def test_aashto_rejects_bad_input(kwargs, key):
     with pytest.raises(ScenarioError) as err:
         aashto_lrfd_daf(**kwargs)
@@ -61,6 +69,7 @@ def test_aashto_rejects_bad_input(kwargs, key):
 
 
 # ----------------------------------------------------------------------------- Eurocode
+
 
 def test_eurocode_expansion_joint_factor():
     # 1.30 (1 - D/26) >= 1: 1.30 at the joint, 1.15 at 3 m, 1 from 6 m on.
@@ -92,6 +101,7 @@ def test_eurocode_rejects_bad_input():
 
 
 # ----------------------------------------------------------------------------- JTG D60-2015
+
 
 def test_jtg_branches_by_hand():
     # 1.5 Hz: 1 + 0.1767 ln 1.5 - 0.0157 = 1 + 0.0716457 - 0.0157 = 1.0559457
@@ -135,6 +145,7 @@ def test_jtg_rejects_bad_frequency(bad):
 
 # ----------------------------------------------------------------------------- Ontario / CSA S6
 
+
 @pytest.mark.parametrize("n_axles, expected", [(1, 1.40), (2, 1.30), (3, 1.25), (7, 1.25), (2.0, 1.30)])
 def test_chbdc_by_axles(n_axles, expected):
     assert chbdc_daf(n_axles) == pytest.approx(expected)
@@ -152,10 +163,20 @@ def test_chbdc_rejects_bad_axle_count(bad):
     assert err.value.key == "n_axles"
 
 
-@pytest.mark.parametrize("f, expected", [
-    (0.5, 1.20), (1.0, 1.20), (1.75, 1.30), (2.5, 1.40), (3.5, 1.40),
-    (4.5, 1.40), (5.25, 1.30), (6.0, 1.20), (12.0, 1.20),
-])
+@pytest.mark.parametrize(
+    "f, expected",
+    [
+        (0.5, 1.20),
+        (1.0, 1.20),
+        (1.75, 1.30),
+        (2.5, 1.40),
+        (3.5, 1.40),
+        (4.5, 1.40),
+        (5.25, 1.30),
+        (6.0, 1.20),
+        (12.0, 1.20),
+    ],
+)
 def test_ontario_1983_curve_at_breakpoints(f, expected):
     assert ontario_daf(f) == pytest.approx(expected, abs=1e-12)
 
@@ -180,6 +201,7 @@ def test_ontario_curve_is_continuous():
 
 # ----------------------------------------------------------------------------- frequency helper
 
+
 def test_simply_supported_frequency_by_hand():
     # pi / (2 * 20^2) * sqrt(5e9 / 4000) = 0.00392699 * 1118.034 = 4.390509 Hz
     assert simply_supported_fundamental_frequency(20.0, 5e9, 4000.0) == pytest.approx(4.390509, rel=1e-6)
@@ -189,18 +211,20 @@ def test_simply_supported_frequency_by_hand():
 
 
 def test_simply_supported_frequency_matches_beam_model():
-    from bridgevbi.bridge.beam import beam_modal_model
-
     model = beam_modal_model([25.0], 8e9, 6000.0, n_modes=1, influence_lines=False)
     assert model.frequency[0] == pytest.approx(
-        simply_supported_fundamental_frequency(25.0, 8e9, 6000.0), rel=1e-5)
+        simply_supported_fundamental_frequency(25.0, 8e9, 6000.0), rel=1e-5
+    )
 
 
-@pytest.mark.parametrize("args, key", [
-    ((0.0, 5e9, 4000.0), "span"),
-    ((20.0, -5e9, 4000.0), "flexural_rigidity"),
-    ((20.0, 5e9, float("nan")), "mass_per_length"),
-])
+@pytest.mark.parametrize(
+    "args, key",
+    [
+        ((0.0, 5e9, 4000.0), "span"),
+        ((20.0, -5e9, 4000.0), "flexural_rigidity"),
+        ((20.0, 5e9, float("nan")), "mass_per_length"),
+    ],
+)
 def test_simply_supported_frequency_rejects_bad_input(args, key):
     with pytest.raises(ScenarioError) as err:
         simply_supported_fundamental_frequency(*args)
@@ -208,6 +232,7 @@ def test_simply_supported_frequency_rejects_bad_input(args, key):
 
 
 # ----------------------------------------------------------------------------- comparison table
+
 
 def test_code_provisions_table():
     assert len(CODE_PROVISIONS) >= 4
@@ -241,21 +266,25 @@ def test_code_comparison_rows_structure_and_values():
 
 
 def test_code_comparison_rows_options():
-    rows = code_comparison_rows(2.0, 1.1, provisions=["JTG D60-2015", "Eurocode EN 1991-2"],
-                                roughness="medium")
+    rows = code_comparison_rows(
+        2.0, 1.1, provisions=["JTG D60-2015", "Eurocode EN 1991-2"], roughness="medium"
+    )
     assert [r["code"] for r in rows] == ["JTG D60-2015", "Eurocode EN 1991-2"]
     assert rows[1]["code_daf"] == pytest.approx(1.4)
     assert "f = 2 Hz" in rows[0]["inputs"]
 
 
-@pytest.mark.parametrize("args, kwargs, key", [
-    ((0.0, 1.2), {}, "fundamental_frequency"),
-    (([3.0, 4.0], 1.2), {}, "fundamental_frequency"),
-    ((3.0, -1.0), {}, "simulated_characteristic_daf"),
-    ((3.0, 1.2), {"n_axles": 0}, "n_axles"),
-    ((3.0, 1.2), {"roughness": "bad"}, "roughness"),
-    ((3.0, 1.2), {"provisions": ["BS 5400"]}, "provisions"),
-])
+@pytest.mark.parametrize(
+    "args, kwargs, key",
+    [
+        ((0.0, 1.2), {}, "fundamental_frequency"),
+        (([3.0, 4.0], 1.2), {}, "fundamental_frequency"),
+        ((3.0, -1.0), {}, "simulated_characteristic_daf"),
+        ((3.0, 1.2), {"n_axles": 0}, "n_axles"),
+        ((3.0, 1.2), {"roughness": "bad"}, "roughness"),
+        ((3.0, 1.2), {"provisions": ["BS 5400"]}, "provisions"),
+    ],
+)
 def test_code_comparison_rows_rejects_bad_input(args, kwargs, key):
     with pytest.raises(ScenarioError) as err:
         code_comparison_rows(*args, **kwargs)

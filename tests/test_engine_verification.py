@@ -27,8 +27,7 @@ V_YY = 100 / 3.6
 
 def beam_scenario(vehicles, spans=(L_YY,), ei=EI_YY, m=M_YY, modes=10, **solver):
     return {
-        "bridge": {"spans": list(spans), "flexural_rigidity": ei, "mass_per_length": m,
-                   "modes": modes},
+        "bridge": {"spans": list(spans), "flexural_rigidity": ei, "mass_per_length": m, "modes": modes},
         "vehicles": vehicles,
         "road": {"approach_length": 0.0},
         "solver": solver,
@@ -39,6 +38,7 @@ def beam_scenario(vehicles, spans=(L_YY,), ei=EI_YY, m=M_YY, modes=10, **solver)
 # ---------------------------------------------------------------------------------------
 # Frequencies
 # ---------------------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("spans", [[30.0], [40.0, 40.0], [40.0, 40.0, 40.0], [36.0, 58.42, 69.95]])
 def test_beam_frequencies_against_exact(spans):
@@ -74,6 +74,7 @@ def test_mode_shapes_mass_normalised():
 # Moving force (Frýba)
 # ---------------------------------------------------------------------------------------
 
+
 # speed parameters alpha >= 0.25 need speeds no road vehicle has (the plausibility warning)
 @pytest.mark.filterwarnings("ignore:.*speeds are in m/s:bridgevbi.errors.InputWarning")
 @pytest.mark.parametrize("alpha", [0.05, 0.1, 0.25, 0.5, 0.75, 1.0])
@@ -87,9 +88,12 @@ def test_moving_force_against_fryba(alpha):
     assert fryba_speed_parameter(L_YY, EI_YY, M_YY, v) == pytest.approx(alpha)
     t_cross = L_YY / v
     dt = min(t_cross / 4000, 1 / f1 / 200)
-    sc = beam_scenario([{"model": "moving_force", "parameters": {"load": 100e3},
-                         "speed": v, "position": 0.0}], modes=20, time_step=dt,
-                       free_vibration=1 / f1)
+    sc = beam_scenario(
+        [{"model": "moving_force", "parameters": {"load": 100e3}, "speed": v, "position": 0.0}],
+        modes=20,
+        time_step=dt,
+        free_vibration=1 / f1,
+    )
     ds = bridgevbi.simulate(sc)
     t = ds.time.values
     ref = fryba_moving_force_displacement(L_YY / 2, t, L_YY, EI_YY, M_YY, v, 100e3)
@@ -103,6 +107,7 @@ def test_moving_force_against_fryba(alpha):
 # Sprung mass (Yang & Yau)
 # ---------------------------------------------------------------------------------------
 
+
 @pytest.fixture(scope="module")
 def yang_yau_reference():
     return sprung_mass_on_beam(L_YY, EI_YY, M_YY, MV_YY, K_YY, 0.0, V_YY, n_modes=20)
@@ -114,9 +119,18 @@ def test_sprung_mass_against_independent_solution(yang_yau_reference):
     for the beam's first mode, so 0.5 % of the peak bounds the history difference; the
     measured difference is < 0.05 %."""
     ref = yang_yau_reference
-    sc = beam_scenario([{"model": "sprung_mass",
-                         "parameters": {"mass": MV_YY, "stiffness": K_YY},
-                         "speed": V_YY, "position": 0.0}], modes=20, time_step=2e-4)
+    sc = beam_scenario(
+        [
+            {
+                "model": "sprung_mass",
+                "parameters": {"mass": MV_YY, "stiffness": K_YY},
+                "speed": V_YY,
+                "position": 0.0,
+            }
+        ],
+        modes=20,
+        time_step=2e-4,
+    )
     ds = bridgevbi.simulate(sc)
     t = ds.time.values
     ours = ds.displacement.isel(station=0).values
@@ -139,11 +153,21 @@ def test_sprung_mass_against_independent_solution(yang_yau_reference):
 def test_iterative_agrees_with_coupled():
     """Iterative (tolerance 1e-10 m) and coupled solutions agree to 1e-6 of the peak: at
     convergence both satisfy the same discrete equations."""
-    veh = [{"model": "quarter_car",
-            "parameters": {"sprung_mass": 4000.0, "unsprung_mass": 500.0,
-                           "suspension_stiffness": 4e5, "suspension_damping": 1e4,
-                           "tyre_stiffness": 2e6, "tyre_damping": 1e3},
-            "speed": 20.0, "position": 0.0}]
+    veh = [
+        {
+            "model": "quarter_car",
+            "parameters": {
+                "sprung_mass": 4000.0,
+                "unsprung_mass": 500.0,
+                "suspension_stiffness": 4e5,
+                "suspension_damping": 1e4,
+                "tyre_stiffness": 2e6,
+                "tyre_damping": 1e3,
+            },
+            "speed": 20.0,
+            "position": 0.0,
+        }
+    ]
     base = beam_scenario(veh, modes=8, time_step=1e-3)
     base["road"]["roughness"] = {"class": "B", "seed": 3}
     base["road"]["approach_length"] = 20.0
@@ -165,6 +189,7 @@ def test_iterative_agrees_with_coupled():
 # Statics and crawl speed
 # ---------------------------------------------------------------------------------------
 
+
 # its stations include a support, where there is no displacement DAF (a warning)
 @pytest.mark.filterwarnings("ignore:output.stations. no displacement DAF:bridgevbi.errors.InputWarning")
 def test_static_response_against_pycba():
@@ -175,16 +200,26 @@ def test_static_response_against_pycba():
     spans = [30.0, 40.0, 30.0]
     loads = [60e3, 120e3, 120e3]
     spacing = [4.0, 1.3]
-    sc = beam_scenario([{"model": "moving_force",
-                         "parameters": {"axle_loads": loads, "axle_spacings": spacing},
-                         "speed": 10.0, "position": 0.0}], spans=spans, ei=3e10, m=1.5e4,
-                       modes=12, time_step=0.02)
+    sc = beam_scenario(
+        [
+            {
+                "model": "moving_force",
+                "parameters": {"axle_loads": loads, "axle_spacings": spacing},
+                "speed": 10.0,
+                "position": 0.0,
+            }
+        ],
+        spans=spans,
+        ei=3e10,
+        m=1.5e4,
+        modes=12,
+        time_step=0.02,
+    )
     sc["output"] = {"stations": [15.0, 30.0, 50.0]}
     ds = bridgevbi.simulate(sc)
     t = ds.time.values
     offsets = np.concatenate([[0.0], -np.cumsum(spacing)])
-    for resp, var in (("displacement", "static_displacement"),
-                      ("bending_moment", "static_bending_moment")):
+    for resp, var in (("displacement", "static_displacement"), ("bending_moment", "static_bending_moment")):
         scale = float(np.abs(ds[var]).max())  # the station at the support has zero deflection
         for k, st in enumerate([15.0, 30.0, 50.0]):
             ref = np.zeros_like(t)
@@ -201,11 +236,21 @@ def test_crawl_speed_tends_to_static():
     """At 0.5 m/s (speed parameter 0.001) a quarter car gives a dynamic response within
     0.5 % of the static one: the quasi-static dynamic increment is O(α) plus a small
     start-up transient."""
-    veh = [{"model": "quarter_car",
-            "parameters": {"sprung_mass": 8000.0, "unsprung_mass": 800.0,
-                           "suspension_stiffness": 8e5, "suspension_damping": 2e4,
-                           "tyre_stiffness": 3.5e6, "tyre_damping": 2e3},
-            "speed": 0.5, "position": 0.0}]
+    veh = [
+        {
+            "model": "quarter_car",
+            "parameters": {
+                "sprung_mass": 8000.0,
+                "unsprung_mass": 800.0,
+                "suspension_stiffness": 8e5,
+                "suspension_damping": 2e4,
+                "tyre_stiffness": 3.5e6,
+                "tyre_damping": 2e3,
+            },
+            "speed": 0.5,
+            "position": 0.0,
+        }
+    ]
     sc = beam_scenario(veh, modes=6, time_step=0.01)
     sc["bridge"]["damping_ratio"] = 0.02
     ds = bridgevbi.simulate(sc)
@@ -219,13 +264,20 @@ def test_crawl_speed_tends_to_static():
 # Integration accuracy and invariants
 # ---------------------------------------------------------------------------------------
 
+
 def test_time_step_convergence_second_order():
     """Errors against a Δt/16 solution fall by ~4 per halving (average acceleration is
     second-order); the observed order must lie in [1.8, 2.3].  Two modes (4.8 and 19 Hz)
     keep ωΔt ≤ 0.25, inside the asymptotic range (with 4 modes, 76 Hz, the order is only
     reached below Δt = 1 ms)."""
-    veh = [{"model": "sprung_mass", "parameters": {"mass": MV_YY, "stiffness": K_YY},
-            "speed": V_YY, "position": 0.0}]
+    veh = [
+        {
+            "model": "sprung_mass",
+            "parameters": {"mass": MV_YY, "stiffness": K_YY},
+            "speed": V_YY,
+            "position": 0.0,
+        }
+    ]
     dts = [2e-3, 1e-3, 5e-4]
     fine = bridgevbi.simulate(beam_scenario(veh, modes=2, time_step=dts[-1] / 16))
     errs = []
@@ -251,10 +303,18 @@ def test_energy_conserved_in_undamped_free_vibration():
     x_traj = 12.5 * 0.5 * (1 - np.cos(np.pi * t_traj / 3.0))
     t_traj = np.concatenate([t_traj, [4.0, 10.0]])
     x_traj = np.concatenate([x_traj, [12.5, 12.5]])
-    veh = [{"model": "quarter_car",
-            "parameters": {"sprung_mass": 6000.0, "unsprung_mass": 600.0,
-                           "suspension_stiffness": 6e5, "tyre_stiffness": 2.5e6},
-            "trajectory": {"time": t_traj.tolist(), "position": x_traj.tolist()}}]
+    veh = [
+        {
+            "model": "quarter_car",
+            "parameters": {
+                "sprung_mass": 6000.0,
+                "unsprung_mass": 600.0,
+                "suspension_stiffness": 6e5,
+                "tyre_stiffness": 2.5e6,
+            },
+            "trajectory": {"time": t_traj.tolist(), "position": x_traj.tolist()},
+        }
+    ]
     sc = beam_scenario(veh, modes=6, time_step=2e-3, duration=6.0)
     sc["bridge"]["damping_ratio"] = 0.0
     from bridgevbi.simulation import prepare
@@ -275,10 +335,15 @@ def test_energy_conserved_in_undamped_free_vibration():
     W = car.static_contact_force[0]
     A = car.contact_attachment[0]
     omega2 = bridge.circular_frequency**2
-    energy = (0.5 * np.sum(res.q_velocity**2, axis=1) + 0.5 * np.sum(omega2 * res.q**2, axis=1)
-              + 0.5 * np.einsum("ti,ij,tj->t", zd, car.mass, zd)
-              + 0.5 * np.einsum("ti,ij,tj->t", z, car.stiffness, z)
-              - kt * (z @ A) * w + 0.5 * kt * w**2 + W * w)
+    energy = (
+        0.5 * np.sum(res.q_velocity**2, axis=1)
+        + 0.5 * np.sum(omega2 * res.q**2, axis=1)
+        + 0.5 * np.einsum("ti,ij,tj->t", zd, car.mass, zd)
+        + 0.5 * np.einsum("ti,ij,tj->t", z, car.stiffness, z)
+        - kt * (z @ A) * w
+        + 0.5 * kt * w**2
+        + W * w
+    )
     e = energy[after]
     scale = 0.5 * np.sum(omega2 * res.q[after][0] ** 2) + abs(W * w[after][0])
     assert np.ptp(e) < 1e-9 * scale
@@ -290,13 +355,15 @@ def test_vehicle_starts_in_static_equilibrium():
     """On a smooth road a vehicle parked at its start shows no drop transient: contact
     forces equal the static axle loads and the DOFs stay zero to round-off. (A moving force
     crosses the deck meanwhile: an event in which nothing loads the deck is refused.)"""
-    sc = {"bridge": {"spans": [30.0], "flexural_rigidity": 2e10, "mass_per_length": 1e4,
-                     "modes": 4},
-          "vehicles": [{"model": "M2", "speed": 0.0, "position": -30.0},
-                       {"model": "moving_force", "parameters": {"load": 1e5}, "speed": 30.0,
-                        "position": -1.0}],
-          "road": {"approach_length": 40.0},
-          "solver": {"duration": 2.0, "time_step": 0.005}}
+    sc = {
+        "bridge": {"spans": [30.0], "flexural_rigidity": 2e10, "mass_per_length": 1e4, "modes": 4},
+        "vehicles": [
+            {"model": "M2", "speed": 0.0, "position": -30.0},
+            {"model": "moving_force", "parameters": {"load": 1e5}, "speed": 30.0, "position": -1.0},
+        ],
+        "road": {"approach_length": 40.0},
+        "solver": {"duration": 2.0, "time_step": 0.005},
+    }
     ds = bridgevbi.simulate(sc)
     f = ds.contact_force.isel(vehicle=0).values
     w = ds.static_axle_load.isel(vehicle=0).values

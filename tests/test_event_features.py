@@ -9,15 +9,30 @@ from bridgevbi import ScenarioError
 from bridgevbi.bridge.beam import beam_modal_model
 from bridgevbi.io import write_netcdf_atomic
 
-QC = {"sprung_mass": 6000.0, "unsprung_mass": 600.0, "suspension_stiffness": 6e5,
-      "suspension_damping": 1.5e4, "tyre_stiffness": 2.5e6, "tyre_damping": 2e3}
+QC = {
+    "sprung_mass": 6000.0,
+    "unsprung_mass": 600.0,
+    "suspension_stiffness": 6e5,
+    "suspension_damping": 1.5e4,
+    "tyre_stiffness": 2.5e6,
+    "tyre_damping": 2e3,
+}
 
 
 def base(vehicles, **road):
-    return {"bridge": {"spans": [30.0], "flexural_rigidity": 8e9, "mass_per_length": 5000.0,
-                       "modes": 6, "damping_ratio": 0.01},
-            "vehicles": vehicles, "road": {"approach_length": 20.0, **road},
-            "solver": {"time_step": 0.002}, "output": {"stations": [10.0, 15.0, 20.0]}}
+    return {
+        "bridge": {
+            "spans": [30.0],
+            "flexural_rigidity": 8e9,
+            "mass_per_length": 5000.0,
+            "modes": 6,
+            "damping_ratio": 0.01,
+        },
+        "vehicles": vehicles,
+        "road": {"approach_length": 20.0, **road},
+        "solver": {"time_step": 0.002},
+        "output": {"stations": [10.0, 15.0, 20.0]},
+    }
 
 
 def test_reverse_direction_is_the_mirror_image():
@@ -26,8 +41,9 @@ def test_reverse_direction_is_the_mirror_image():
     fwd = bridgevbi.simulate(base([{"model": "M2", "speed": 15.0, "position": -20.0}]))
     rev = bridgevbi.simulate(base([{"model": "M2", "speed": 15.0, "position": 50.0, "direction": -1}]))
     peak = np.abs(fwd.displacement.values).max()
-    np.testing.assert_allclose(rev.displacement.values[:, ::-1], fwd.displacement.values,
-                               rtol=0, atol=1e-9 * peak)
+    np.testing.assert_allclose(
+        rev.displacement.values[:, ::-1], fwd.displacement.values, rtol=0, atol=1e-9 * peak
+    )
     np.testing.assert_allclose(rev.contact_force.values, fwd.contact_force.values, rtol=1e-9)
 
 
@@ -35,14 +51,38 @@ def test_constant_acceleration_kinematics():
     """x_f(t) = x0 + v t + a t²/2 for the front axle (closed form), and the static response
     follows the load at those positions."""
     v0, acc = 10.0, 2.0
-    ds = bridgevbi.simulate(base([{"model": "moving_force", "parameters": {"load": 1e5},
-                                   "speed": v0, "position": -20.0, "acceleration": acc}]))
+    ds = bridgevbi.simulate(
+        base(
+            [
+                {
+                    "model": "moving_force",
+                    "parameters": {"load": 1e5},
+                    "speed": v0,
+                    "position": -20.0,
+                    "acceleration": acc,
+                }
+            ]
+        )
+    )
     t = ds.time.values
     np.testing.assert_allclose(ds.front_axle_position.values[:, 0], -20 + v0 * t + 0.5 * acc * t**2)
     # braking to a stop on the deck: the vehicle stays where it stopped
-    ds = bridgevbi.simulate({**base([{"model": "moving_force", "parameters": {"load": 1e5},
-                                      "speed": 10.0, "position": -20.0, "acceleration": -2.0}]),
-                             "solver": {"time_step": 0.01, "duration": 8.0}})
+    ds = bridgevbi.simulate(
+        {
+            **base(
+                [
+                    {
+                        "model": "moving_force",
+                        "parameters": {"load": 1e5},
+                        "speed": 10.0,
+                        "position": -20.0,
+                        "acceleration": -2.0,
+                    }
+                ]
+            ),
+            "solver": {"time_step": 0.01, "duration": 8.0},
+        }
+    )
     x = ds.front_axle_position.values[:, 0]
     assert x[-1] == pytest.approx(-20 + 10.0**2 / (2 * 2.0))
     assert np.all(np.diff(x) >= -1e-12)
@@ -54,8 +94,10 @@ def test_lane_ordinates_are_used(tmp_path):
     coordinates with opposite sign, so the lane-0 response flips sign."""
     beam = beam_modal_model([30.0], 8e9, 5000.0, n_modes=6, damping_ratio=0.01)
     ds = beam.to_dataset()
-    two = xr.concat([ds[["mode_shape", "mode_slope", "mode_moment"]],
-                     -ds[["mode_shape", "mode_slope", "mode_moment"]]], dim="lane")
+    two = xr.concat(
+        [ds[["mode_shape", "mode_slope", "mode_moment"]], -ds[["mode_shape", "mode_slope", "mode_moment"]]],
+        dim="lane",
+    )
     two = two.assign_coords(lane=[0, 1])
     two["frequency"] = ds["frequency"]
     two["damping_ratio"] = ds["damping_ratio"]
@@ -87,8 +129,14 @@ def test_road_roughness_is_seeded_and_drives_dynamics():
 def test_wheel_lift_off_is_reported():
     """A 60 mm step down at speed makes the tyre force of a light quarter car fall below
     zero; the dataset flags it."""
-    veh = [{"model": "quarter_car", "parameters": dict(QC, sprung_mass=1500.0, unsprung_mass=150.0),
-            "speed": 25.0, "position": -20.0}]
+    veh = [
+        {
+            "model": "quarter_car",
+            "parameters": dict(QC, sprung_mass=1500.0, unsprung_mass=150.0),
+            "speed": 25.0,
+            "position": -20.0,
+        }
+    ]
     rough = bridgevbi.simulate(base(veh, features=[{"kind": "step", "position": -5.0, "height": -0.06}]))
     assert bool(rough.contact_loss.values[0, 0])
     assert np.nanmin(rough.contact_force.values) < 0
@@ -99,19 +147,23 @@ def test_wheel_lift_off_is_reported():
 def test_bump_feature_raises_daf():
     veh = [{"model": "M2", "speed": 20.0, "position": -20.0}]
     calm = bridgevbi.simulate(base(veh))
-    bump = bridgevbi.simulate(base(veh, features=[{"kind": "bump", "position": -3.0,
-                                                    "length": 0.5, "height": 0.03}]))
+    bump = bridgevbi.simulate(
+        base(veh, features=[{"kind": "bump", "position": -3.0, "length": 0.5, "height": 0.03}])
+    )
     assert float(bump.daf_displacement.max()) > float(calm.daf_displacement.max()) + 0.02
 
 
-@pytest.mark.parametrize("change, key", [
-    (lambda s: s["vehicles"][0].update(model="M99"), "vehicles[0].model"),
-    (lambda s: s["vehicles"][0].pop("speed"), "vehicles[0].speed"),
-    (lambda s: s["output"].update(stations=[45.0]), "output.stations"),
-    (lambda s: s["road"].update(roughness="Z"), "road.roughness"),
-    (lambda s: s["bridge"].update(spans=[]), "bridge.spans"),
-    (lambda s: s["solver"].update(method="euler"), "solver.method"),
-])
+@pytest.mark.parametrize(
+    "change, key",
+    [
+        (lambda s: s["vehicles"][0].update(model="M99"), "vehicles[0].model"),
+        (lambda s: s["vehicles"][0].pop("speed"), "vehicles[0].speed"),
+        (lambda s: s["output"].update(stations=[45.0]), "output.stations"),
+        (lambda s: s["road"].update(roughness="Z"), "road.roughness"),
+        (lambda s: s["bridge"].update(spans=[]), "bridge.spans"),
+        (lambda s: s["solver"].update(method="euler"), "solver.method"),
+    ],
+)
 def test_bad_scenarios_name_the_key(change, key):
     sc = base([{"model": "M2", "speed": 20.0, "position": -20.0}])
     change(sc)

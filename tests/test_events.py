@@ -19,34 +19,70 @@ L_BRIDGE = 40.0
 
 def stream(vehicles, bridge_length=L_BRIDGE):
     """A traffic table from (lane, direction, model, speed, entry_time) tuples."""
-    cols = {k: [] for k in ("vehicle_id", "lane", "direction", "model", "gross_weight_kN", "axle_loads_kN",
-                            "axle_spacings_m", "speed_mps", "entry_time_s", "position_m")}
+    cols = {
+        k: []
+        for k in (
+            "vehicle_id",
+            "lane",
+            "direction",
+            "model",
+            "gross_weight_kN",
+            "axle_loads_kN",
+            "axle_spacings_m",
+            "speed_mps",
+            "entry_time_s",
+            "position_m",
+        )
+    }
     for i, (lane, d, model, v, t) in enumerate(vehicles):
         p = DB[model]["parameters"]
         loads = [x / 1e3 for x in p["axle_loads"]]
-        for k, val in (("vehicle_id", i), ("lane", lane), ("direction", d), ("model", model),
-                       ("gross_weight_kN", math.fsum(loads)), ("axle_loads_kN", loads),
-                       ("axle_spacings_m", p["axle_spacings"]), ("speed_mps", v), ("entry_time_s", t),
-                       ("position_m", -v * t if d > 0 else bridge_length + v * t)):
+        for k, val in (
+            ("vehicle_id", i),
+            ("lane", lane),
+            ("direction", d),
+            ("model", model),
+            ("gross_weight_kN", math.fsum(loads)),
+            ("axle_loads_kN", loads),
+            ("axle_spacings_m", p["axle_spacings"]),
+            ("speed_mps", v),
+            ("entry_time_s", t),
+            ("position_m", -v * t if d > 0 else bridge_length + v * t),
+        ):
             cols[k].append(val)
     return make_table(cols)
 
 
 # M1 is 3.75 m long; at 20 m/s it is on the 40 m deck for (40 + 3.75)/20 = 2.1875 s
 HAND = [
-    (0, 1, "M1", 20.0, 0.0),                                   # 0 single
-    (0, 1, "M1", 20.0, 100.0), (0, 1, "M2", 20.0, 101.0),      # 1 following (20 m apart)
-    (0, 1, "M1", 20.0, 200.0), (1, 1, "M2", 20.0, 200.1),      # 2 side by side (2 m apart)
-    (0, 1, "M1", 20.0, 300.0), (1, 1, "M1", 20.0, 301.0),      # 3 staggered (20 m apart)
-    (0, 1, "M3", 20.0, 400.0), (1, -1, "M4", 25.0, 400.5),     # 4 opposing
-    (0, 1, "M1", 20.0, 500.0), (0, 1, "M1", 20.0, 501.0),      # 5 three vehicles: following,
-    (1, 1, "M2", 20.0, 500.05),                                #   side by side, staggered
-    (0, 1, "M1", 10.0, 600.0), (1, 1, "M1", 30.0, 600.5),      # 6 overtaking on the deck
-    (0, 1, "M1", 20.0, 700.0), (0, 1, "M1", 20.0, 702.0),      # 7 chain: 0-1 and 1-2 overlap,
-    (0, 1, "M1", 20.0, 704.0),                                 #   0-2 do not
+    (0, 1, "M1", 20.0, 0.0),  # 0 single
+    (0, 1, "M1", 20.0, 100.0),
+    (0, 1, "M2", 20.0, 101.0),  # 1 following (20 m apart)
+    (0, 1, "M1", 20.0, 200.0),
+    (1, 1, "M2", 20.0, 200.1),  # 2 side by side (2 m apart)
+    (0, 1, "M1", 20.0, 300.0),
+    (1, 1, "M1", 20.0, 301.0),  # 3 staggered (20 m apart)
+    (0, 1, "M3", 20.0, 400.0),
+    (1, -1, "M4", 25.0, 400.5),  # 4 opposing
+    (0, 1, "M1", 20.0, 500.0),
+    (0, 1, "M1", 20.0, 501.0),  # 5 three vehicles: following,
+    (1, 1, "M2", 20.0, 500.05),  #   side by side, staggered
+    (0, 1, "M1", 10.0, 600.0),
+    (1, 1, "M1", 30.0, 600.5),  # 6 overtaking on the deck
+    (0, 1, "M1", 20.0, 700.0),
+    (0, 1, "M1", 20.0, 702.0),  # 7 chain: 0-1 and 1-2 overlap,
+    (0, 1, "M1", 20.0, 704.0),  #   0-2 do not
 ]
-TYPES = ["single", "following", "side_by_side", "staggered", "opposing", "multiple", "side_by_side",
-         "following"]
+TYPES = [
+    "single",
+    "following",
+    "side_by_side",
+    "staggered",
+    "opposing",
+    "multiple",
+    "side_by_side",
+    "following",
+]
 
 
 def on_deck_count(rows, t):
@@ -92,29 +128,45 @@ def test_positions_are_re_referenced_with_the_lead_in():
         # every vehicle is at least the lead-in away, and position follows entry time
         dist = np.where(rows.direction > 0, -rows.position_m, rows.position_m - L_BRIDGE)
         assert np.all(dist >= 30.0 - 1e-9)
-        np.testing.assert_allclose(rows.entry_time_s, rows.stream_entry_time_s - summary.time_origin_s.iloc[eid],
-                                   atol=1e-9)
+        np.testing.assert_allclose(
+            rows.entry_time_s, rows.stream_entry_time_s - summary.time_origin_s.iloc[eid], atol=1e-9
+        )
         np.testing.assert_allclose(dist, rows.speed_mps * rows.entry_time_s, atol=1e-9)
     # the opposing event: the -x vehicle enters at x = 40 and comes from larger x
     opp = vehicles[vehicles.event_id == 4]
     rev = opp[opp.direction == -1].iloc[0]
     assert rev.position_m == pytest.approx(L_BRIDGE + 25.0 * (0.5 + 30.0 / 20.0))
     # a slower vehicle entering second is still at least the lead-in away at t = 0
-    v, s = cut_events(stream([(0, 1, "M1", 20.0, 0.0), (1, 1, "M1", 5.0, 0.2)]), L_BRIDGE, 50.0)
+    v, _s = cut_events(stream([(0, 1, "M1", 20.0, 0.0), (1, 1, "M1", 5.0, 0.2)]), L_BRIDGE, 50.0)
     assert v.position_m.max() == pytest.approx(-50.0) and v.position_m.min() < -50.0
 
 
 def test_events_of_a_sampled_stream_do_not_overlap():
-    df = sampler.sample_traffic({"duration": 600.0, "bridge_length": 60.0,
-                                 "lanes": [{"lane": 0}, {"lane": 1, "direction": -1},
-                                           {"lane": 2, "spacing": {"distribution": "fixed", "value": 200.0}}]},
-                                seed=4)
+    df = sampler.sample_traffic(
+        {
+            "duration": 600.0,
+            "bridge_length": 60.0,
+            "lanes": [
+                {"lane": 0},
+                {"lane": 1, "direction": -1},
+                {"lane": 2, "spacing": {"distribution": "fixed", "value": 200.0}},
+            ],
+        },
+        seed=4,
+    )
     vehicles, summary = cut_events(df, 60.0)
     assert len(vehicles) == len(df) and summary.n_vehicles.sum() == len(df)
     start = summary.start_time_s.to_numpy()
     end = start + summary.duration_s.to_numpy()
     assert np.all(start[1:] >= end[:-1])
-    assert set(summary.event_type) <= {"single", "following", "side_by_side", "staggered", "opposing", "multiple"}
+    assert set(summary.event_type) <= {
+        "single",
+        "following",
+        "side_by_side",
+        "staggered",
+        "opposing",
+        "multiple",
+    }
     stats = event_statistics(summary, 600.0)
     assert stats.set_index("event_type").loc["all", "count"] == len(summary)
     assert stats["count"].iloc[:-1].sum() == len(summary)
@@ -148,8 +200,9 @@ def test_input_errors():
         event_statistics(summary, 0.0)
     assert exc.value.key == "stream_duration_s"
     with pytest.raises(ScenarioError, match="spans add up"):
-        events_to_scenarios(vehicles, {"spans": [30.0], "flexural_rigidity": 1e9, "mass_per_length": 1e3},
-                            {}, {}, {})
+        events_to_scenarios(
+            vehicles, {"spans": [30.0], "flexural_rigidity": 1e9, "mass_per_length": 1e3}, {}, {}, {}
+        )
     with pytest.raises(ScenarioError):
         events_to_scenarios(table, {"spans": [40.0]}, {}, {}, {})
 
@@ -160,10 +213,16 @@ def test_an_event_scenario_runs_through_the_engine():
     table = stream([(0, 1, "M1", 15.0, 0.0), (1, 1, "M2", 15.0, 0.1), (2, -1, "M1", 20.0, 0.5)], L)
     vehicles, summary = cut_events(table, L, lead_in_length=10.0)
     assert list(summary.event_type) == ["multiple"] and summary.max_on_deck.iloc[0] == 3
-    bridge = {"spans": [L], "flexural_rigidity": 5e9, "mass_per_length": 4000.0, "modes": 4,
-              "damping_ratio": 0.02}
-    scenarios = events_to_scenarios(vehicles, bridge, {"roughness": "none"}, {"time_step": 0.01},
-                                    {"stations": [10.0]})
+    bridge = {
+        "spans": [L],
+        "flexural_rigidity": 5e9,
+        "mass_per_length": 4000.0,
+        "modes": 4,
+        "damping_ratio": 0.02,
+    }
+    scenarios = events_to_scenarios(
+        vehicles, bridge, {"roughness": "none"}, {"time_step": 0.01}, {"stations": [10.0]}
+    )
     assert len(scenarios) == 1
     sc = scenarios[0]
     assert sc["road"]["approach_length"] == 10.0 and sc["name"] == "event_0"
@@ -173,12 +232,13 @@ def test_an_event_scenario_runs_through_the_engine():
     assert ds.front_axle_position.values[0, 0] == pytest.approx(-10.0)
     # the deck carried the vehicles: static midspan deflection of the right order
     total = 1e3 * vehicles.gross_weight_kN.sum()
-    bound = total * L**3 / (48 * 5e9)                  # all the weight at midspan
+    bound = total * L**3 / (48 * 5e9)  # all the weight at midspan
     assert 0.2 * bound < -float(ds.static_displacement.min()) <= bound
     assert np.isfinite(ds.displacement.values).all()
 
 
 # ------------------------------------------------------------------ platoons (dense traffic)
+
 
 def test_platoons_are_runs_of_consecutive_vehicles_in_entry_order():
     """Platoons of 4 from the 17 hand-built vehicles: 4 platoons of the vehicles sorted by
@@ -189,14 +249,15 @@ def test_platoons_are_runs_of_consecutive_vehicles_in_entry_order():
     table = stream(HAND)
     _, windowed = cut_events(table, L_BRIDGE, method="platoon", vehicles_per_event=4)
     assert len(windowed) == 2 and windowed.attrs["vehicles_left_out"] == 9
-    vehicles, summary = cut_events(table, L_BRIDGE, lead_in_length=30.0, method="platoon",
-                                   vehicles_per_event=4, every_lane=False)
+    vehicles, summary = cut_events(
+        table, L_BRIDGE, lead_in_length=30.0, method="platoon", vehicles_per_event=4, every_lane=False
+    )
     order = np.lexsort((np.arange(len(table)), table.entry_time_s.to_numpy()))
     assert list(summary.event_id) == [0, 1, 2, 3]
     assert set(summary.event_type) == {"platoon"} and (summary.n_vehicles == 4).all()
     for eid in range(4):
         rows = vehicles[vehicles.event_id == eid]
-        assert list(rows.vehicle_id) == list(table.vehicle_id.iloc[order[4 * eid:4 * eid + 4]])
+        assert list(rows.vehicle_id) == list(table.vehicle_id.iloc[order[4 * eid : 4 * eid + 4]])
         # the first to reach its lead-in point starts exactly lead_in before the deck
         lead = np.where(rows.direction > 0, -rows.position_m, rows.position_m - L_BRIDGE)
         assert lead.min() == pytest.approx(30.0, abs=1e-9)
@@ -215,15 +276,18 @@ def test_dense_stream_is_one_presence_event_but_many_platoons():
     _, presence = cut_events(table, 120.0)
     _, platoons = cut_events(table, 120.0, method="platoon", vehicles_per_event=20)
     assert len(presence) == 1 and len(platoons) == 10
-    assert platoons.max_on_deck.min() >= 8   # 120 m / (1.8 m gap + 10.1 m mean length) = 10
+    assert platoons.max_on_deck.min() >= 8  # 120 m / (1.8 m gap + 10.1 m mean length) = 10
 
 
-@pytest.mark.parametrize("kwargs, key", [
-    ({"method": "platoon"}, "vehicles_per_event"),
-    ({"method": "platoon", "vehicles_per_event": 0}, "vehicles_per_event"),
-    ({"method": "platoon", "vehicles_per_event": 2.5}, "vehicles_per_event"),
-    ({"method": "windows"}, "method"),
-])
+@pytest.mark.parametrize(
+    "kwargs, key",
+    [
+        ({"method": "platoon"}, "vehicles_per_event"),
+        ({"method": "platoon", "vehicles_per_event": 0}, "vehicles_per_event"),
+        ({"method": "platoon", "vehicles_per_event": 2.5}, "vehicles_per_event"),
+        ({"method": "windows"}, "method"),
+    ],
+)
 def test_bad_grouping_names_the_key(kwargs, key):
     with pytest.raises(ScenarioError) as err:
         cut_events(stream(HAND), L_BRIDGE, **kwargs)
@@ -238,11 +302,19 @@ def test_events_stage_refuses_a_stream_too_short_for_one_platoon(tmp_path):
 
     table = sampler.sample_traffic({"operation": "busy", "n_vehicles": 13}, seed=1)
     write_table(table, tmp_path / "t.parquet")
-    modal_stage({"name": "b", "spans": [15.0], "flexural_rigidity": 8e9, "mass_per_length": 8e3, "modes": 2},
-                tmp_path / "m.nc")
+    modal_stage(
+        {"name": "b", "spans": [15.0], "flexural_rigidity": 8e9, "mass_per_length": 8e3, "modes": 2},
+        tmp_path / "m.nc",
+    )
     with pytest.raises(ScenarioError, match="needs 100 vehicles") as err:
-        events_stage(tmp_path / "t.parquet", tmp_path / "m.nc", tmp_path / "e.parquet", tmp_path / "s.csv",
-                     events={"method": "platoon", "vehicles_per_event": 100}, stream="dense")
+        events_stage(
+            tmp_path / "t.parquet",
+            tmp_path / "m.nc",
+            tmp_path / "e.parquet",
+            tmp_path / "s.csv",
+            events={"method": "platoon", "vehicles_per_event": 100},
+            stream="dense",
+        )
     assert err.value.key == "traffic[dense].events.vehicles_per_event"
     assert not (tmp_path / "e.parquet").exists()
 
@@ -253,9 +325,14 @@ def test_platoons_are_cut_only_while_every_lane_has_traffic():
     filled the last platoons with the slower lane alone (3 one-lane 80 km/h platoons of 30
     here).  Now no platoon holds one lane, every platoon starts and ends inside the window
     where both lanes have traffic, and the vehicles left out are counted."""
-    cfg = {"operation": "general", "n_vehicles": 300,
-           "lanes": [{"lane": 0, "direction": 1, "speed": {"distribution": "fixed", "value": 22.22}},
-                     {"lane": 1, "direction": -1, "speed": {"distribution": "fixed", "value": 27.78}}]}
+    cfg = {
+        "operation": "general",
+        "n_vehicles": 300,
+        "lanes": [
+            {"lane": 0, "direction": 1, "speed": {"distribution": "fixed", "value": 22.22}},
+            {"lane": 1, "direction": -1, "speed": {"distribution": "fixed", "value": 27.78}},
+        ],
+    }
     table = sampler.sample_traffic(cfg, seed=7)
     vehicles, summary = cut_events(table, 120.0, method="platoon", vehicles_per_event=20)
     assert summary.n_lanes.min() == 2 and summary.attrs["n_lanes_stream"] == 2
@@ -270,14 +347,20 @@ def test_platoons_are_cut_only_while_every_lane_has_traffic():
     assert (summary.n_vehicles == 20).all()
     # one lane: the window is the whole stream, nothing changes
     one = sampler.sample_traffic({"operation": "busy", "n_vehicles": 200}, seed=3)
-    v1, s1 = cut_events(one, 120.0, method="platoon", vehicles_per_event=20)
+    _v1, s1 = cut_events(one, 120.0, method="platoon", vehicles_per_event=20)
     assert len(s1) == 10 and s1.attrs["vehicles_left_out"] == 0
 
 
 def test_extra_columns_survive_the_cutting():
     """loaded_fraction (sampler) goes with each vehicle into its event, row for row."""
-    table = sampler.sample_traffic({"n_vehicles": 60, "lanes": [{"lane": 0}, {"lane": 1, "direction": -1}],
-                                    "spacing": {"distribution": "gamma", "shape": 2.0, "mean": 80.0}}, seed=4)
+    table = sampler.sample_traffic(
+        {
+            "n_vehicles": 60,
+            "lanes": [{"lane": 0}, {"lane": 1, "direction": -1}],
+            "spacing": {"distribution": "gamma", "shape": 2.0, "mean": 80.0},
+        },
+        seed=4,
+    )
     vehicles, _ = cut_events(table, 40.0)
     ref = table.set_index("vehicle_id").loc[vehicles.vehicle_id, "loaded_fraction"].to_numpy()
     np.testing.assert_array_equal(vehicles.loaded_fraction.to_numpy(), ref)

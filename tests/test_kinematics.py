@@ -14,8 +14,12 @@ def cases():
     for _ in range(40):
         d = int(rng.choice([1, -1]))
         x0 = float(rng.uniform(-80, 10)) if d > 0 else float(rng.uniform(30, 120))
-        yield VehicleKinematics(x0, float(rng.uniform(1, 30)), d, float(rng.choice([0.0, 0.8, -0.5]) * rng.uniform())), \
-            float(rng.uniform(0, 15))
+        yield (
+            VehicleKinematics(
+                x0, float(rng.uniform(1, 30)), d, float(rng.choice([0.0, 0.8, -0.5]) * rng.uniform())
+            ),
+            float(rng.uniform(0, 15)),
+        )
 
 
 @pytest.mark.parametrize("kin, length", list(cases()))
@@ -31,14 +35,14 @@ def test_closed_form_matches_the_search(kin, length):
 
 
 def test_several_vehicles_and_edge_cases():
-    a = VehicleKinematics(-10.0, 20.0, 1)          # rear leaves at (40 + 5 + 10)/20 = 2.75 s
-    b = VehicleKinematics(60.0, 10.0, -1)          # rear leaves at (60 + 3 - 0)/10 = 6.3 s
+    a = VehicleKinematics(-10.0, 20.0, 1)  # rear leaves at (40 + 5 + 10)/20 = 2.75 s
+    b = VehicleKinematics(60.0, 10.0, -1)  # rear leaves at (60 + 3 - 0)/10 = 6.3 s
     assert exit_time([a, b], [5.0, 3.0], *DECK) == pytest.approx(6.3, abs=1e-12)
-    gone = VehicleKinematics(100.0, 10.0, 1)       # already past the deck
+    gone = VehicleKinematics(100.0, 10.0, 1)  # already past the deck
     assert exit_time([gone], [5.0], *DECK) == 0.0
     parked = VehicleKinematics(-10.0, 0.0, 1)
     assert exit_time([parked], [5.0], *DECK) is None
-    slow = VehicleKinematics(-10.0, 0.001, 1)      # would take 55 000 s: beyond the horizon
+    slow = VehicleKinematics(-10.0, 0.001, 1)  # would take 55 000 s: beyond the horizon
     assert exit_time([slow], [5.0], *DECK) is None
 
 
@@ -46,6 +50,6 @@ def test_several_vehicles_and_edge_cases():
 def test_tiny_accelerations_approach_the_constant_speed_time(a):
     """t = 2D / (v + sqrt(v² + 2aD)) has no cancellation: for |a| → 0 it tends to D/v,
     with the first-order correction -a D² / (2 v³) (v = 20 m/s, D = 100 m)."""
-    kin = VehicleKinematics(-55.0, 20.0, 1, a)       # rear axle 100 m from the exit end
+    kin = VehicleKinematics(-55.0, 20.0, 1, a)  # rear axle 100 m from the exit end
     t = exit_time([kin], [5.0], *DECK)
-    assert t == pytest.approx(5.0 - a * 100.0 ** 2 / (2 * 20.0 ** 3), abs=1e-12)
+    assert t == pytest.approx(5.0 - a * 100.0**2 / (2 * 20.0**3), abs=1e-12)

@@ -35,8 +35,14 @@ def _scenario(bridge, stations=None, recovery="mode_acceleration", **solver):
     }
 
 
-def _export_csv(bridge, folder, influence_stations=(), responses=("displacement", "bending_moment"),
-                moments=False, scale=None):
+def _export_csv(
+    bridge,
+    folder,
+    influence_stations=(),
+    responses=("displacement", "bending_moment"),
+    moments=False,
+    scale=None,
+):
     """The one-lane ``bridge`` as CSV files (shapes at its nodes, frequencies, influence
     lines at ``influence_stations`` in long format, optionally the moment shapes); shape
     column n is multiplied by ``scale[n]`` when given.  Returns the modal_file mapping."""
@@ -44,17 +50,26 @@ def _export_csv(bridge, folder, influence_stations=(), responses=("displacement"
     scale = np.ones(bridge.n_modes) if scale is None else np.asarray(scale, float)
     cols = lambda a: {f"mode_{n + 1}": a[:, n] * scale[n] for n in range(bridge.n_modes)}  # noqa: E731
     pd.DataFrame({"x": x, **cols(bridge.mode_shape[0])}).to_csv(folder / "shapes.csv", index=False)
-    pd.DataFrame({"mode": np.arange(1, bridge.n_modes + 1), "frequency": bridge.frequency,
-                  "damping_ratio": bridge.damping_ratio}).to_csv(folder / "freqs.csv", index=False)
+    pd.DataFrame(
+        {
+            "mode": np.arange(1, bridge.n_modes + 1),
+            "frequency": bridge.frequency,
+            "damping_ratio": bridge.damping_ratio,
+        }
+    ).to_csv(folder / "freqs.csv", index=False)
     spec = {"shapes": str(folder / "shapes.csv"), "frequencies": str(folder / "freqs.csv")}
     if moments:
         pd.DataFrame({"x": x, **cols(bridge.mode_moment[0])}).to_csv(folder / "moments.csv", index=False)
         spec["moments"] = str(folder / "moments.csv")
     if influence_stations:
         rows = bridge.influence_rows(influence_stations)
-        frames = [pd.DataFrame({"lane": 0, "response": resp, "station": st, "x": x,
-                                "value": bridge.influence[resp][0][r]})
-                  for r, st in zip(rows, influence_stations) for resp in responses]
+        frames = [
+            pd.DataFrame(
+                {"lane": 0, "response": resp, "station": st, "x": x, "value": bridge.influence[resp][0][r]}
+            )
+            for r, st in zip(rows, influence_stations)
+            for resp in responses
+        ]
         pd.concat(frames).to_csv(folder / "infl.csv", index=False)
         spec["influence"] = str(folder / "infl.csv")
     return spec
@@ -84,8 +99,9 @@ def test_beam_station_off_the_default_grid_is_exact():
     # interpolant of the FE ordinates and slopes is exact (1e-9); the linear one is 3.5e-4 off
     a, xs = np.minimum(s, x0), np.maximum(s, x0)
     w = -a * (L - xs) * (2 * L * xs - xs**2 - a**2) / (6 * EI * L)
-    np.testing.assert_allclose(beam.influence_line("displacement", 0, [x0], s)[:, 0], w,
-                               rtol=0, atol=1e-9 * np.abs(w).max())
+    np.testing.assert_allclose(
+        beam.influence_line("displacement", 0, [x0], s)[:, 0], w, rtol=0, atol=1e-9 * np.abs(w).max()
+    )
     n = np.arange(1, 6)
     phi = np.sqrt(2 / (M * L)) * np.sin(n * np.pi * x0 / L)
     peak = np.sqrt(2 / (M * L))
@@ -103,11 +119,13 @@ def test_beam_event_at_an_off_grid_station_matches_the_closed_form_static_moment
     static moment is P x (L − x)/L when the force is at 12 m, which the 1 mm steps hit.
     Tolerance 1e-9 (rounding); before, 1.0 % low (measured)."""
     L, x0, P = 30.0, 12.0, 1e5
-    sc = {"bridge": {"spans": [L], "flexural_rigidity": EI, "mass_per_length": M, "modes": 4},
-          "vehicles": [{"model": "moving_force", "parameters": {"load": P}, "speed": 10.0,
-                        "position": 0.0}],
-          "road": {"approach_length": 0.0}, "solver": {"time_step": 1e-4, "duration": 1.5},
-          "output": {"stations": [x0]}}
+    sc = {
+        "bridge": {"spans": [L], "flexural_rigidity": EI, "mass_per_length": M, "modes": 4},
+        "vehicles": [{"model": "moving_force", "parameters": {"load": P}, "speed": 10.0, "position": 0.0}],
+        "road": {"approach_length": 0.0},
+        "solver": {"time_step": 1e-4, "duration": 1.5},
+        "output": {"stations": [x0]},
+    }
     ds = bridgevbi.simulate(sc)
     assert ds.static_bending_moment.max().item() == pytest.approx(P * x0 * (L - x0) / L, rel=1e-9)
 
@@ -117,12 +135,17 @@ def test_beam_event_at_an_off_grid_station_matches_the_closed_form_static_moment
 def two_span(tmp_path_factory):
     """A 2 × 30 m beam and its NetCDF with influence lines at 12, 30 and 48 m only."""
     folder = tmp_path_factory.mktemp("two_span")
-    beam = beam_modal_model([30.0, 30.0], EI, M, n_modes=8, damping_ratio=0.02,
-                            stations=[12.0, 15.0, 45.0, 48.0])
+    beam = beam_modal_model(
+        [30.0, 30.0], EI, M, n_modes=8, damping_ratio=0.02, stations=[12.0, 15.0, 45.0, 48.0]
+    )
     ds = beam.to_dataset()
     sparse = ds.isel(influence_station=beam.influence_rows([12.0, 30.0, 48.0]))
-    return {"beam": beam, "full": write_netcdf_atomic(ds, folder / "full.nc"),
-            "sparse": write_netcdf_atomic(sparse, folder / "sparse.nc"), "folder": folder}
+    return {
+        "beam": beam,
+        "full": write_netcdf_atomic(ds, folder / "full.nc"),
+        "sparse": write_netcdf_atomic(sparse, folder / "sparse.nc"),
+        "folder": folder,
+    }
 
 
 def test_station_between_influence_stations_is_refused(two_span):
@@ -150,8 +173,9 @@ def test_modal_sum_is_allowed_between_influence_stations(two_span):
     a = bridgevbi.simulate(_scenario({"modal_file": str(two_span["sparse"])}, [15.0], "modal_sum"))
     b = bridgevbi.simulate(_scenario({"modal_file": str(two_span["full"])}, [15.0], "modal_sum"))
     assert a.attrs["recovery_displacement"] == "modal_sum"
-    np.testing.assert_allclose(a.displacement.values, b.displacement.values,
-                               atol=1e-12 * np.abs(b.displacement.values).max())
+    np.testing.assert_allclose(
+        a.displacement.values, b.displacement.values, atol=1e-12 * np.abs(b.displacement.values).max()
+    )
 
 
 def test_default_stations_of_an_imported_two_span_model(two_span, tmp_path):
@@ -166,7 +190,7 @@ def test_default_stations_of_an_imported_two_span_model(two_span, tmp_path):
         del plain.attrs[name]
     path = write_netcdf_atomic(plain, tmp_path / "no_supports.nc")
     np.testing.assert_allclose(load_modal_file(str(path)).supports, [0.0, 30.0, 60.0])
-    cut = plain.isel(x=slice(1, -1))        # no station where the modes vanish at the ends
+    cut = plain.isel(x=slice(1, -1))  # no station where the modes vanish at the ends
     cut = cut.isel(influence_station=slice(1, -1))
     path = write_netcdf_atomic(cut, tmp_path / "unknown.nc")
     with pytest.raises(ScenarioError, match="required") as err:
@@ -178,8 +202,9 @@ def test_default_stations_of_an_imported_two_span_model(two_span, tmp_path):
 @pytest.fixture(scope="module")
 def unequal_spans(tmp_path_factory):
     """2 × 30 m, m = 12 t/m and 18 t/m, output stations 12, 30 and 45 m."""
-    beam = beam_modal_model([30.0, 30.0], EI, [M, 1.5 * M], n_modes=10, damping_ratio=0.02,
-                            stations=[12.0, 45.0])
+    beam = beam_modal_model(
+        [30.0, 30.0], EI, [M, 1.5 * M], n_modes=10, damping_ratio=0.02, stations=[12.0, 45.0]
+    )
     return beam, tmp_path_factory.mktemp("unequal")
 
 
@@ -202,9 +227,18 @@ def test_moment_from_influence_lines_alone_matches_the_full_model(unequal_spans)
     np.testing.assert_allclose(mass, [M, 1.5 * M], rtol=1e-6)
     assert imported.attrs["mass_per_length_source"].startswith("inferred")
     a = bridgevbi.simulate(_scenario({"modal_file": spec}, stations))
-    b = bridgevbi.simulate(_scenario({"spans": [30.0, 30.0], "flexural_rigidity": EI,
-                                      "mass_per_length": [M, 1.5 * M], "modes": 10,
-                                      "damping_ratio": 0.02}, stations))
+    b = bridgevbi.simulate(
+        _scenario(
+            {
+                "spans": [30.0, 30.0],
+                "flexural_rigidity": EI,
+                "mass_per_length": [M, 1.5 * M],
+                "modes": 10,
+                "damping_ratio": 0.02,
+            },
+            stations,
+        )
+    )
     assert a.attrs["recovery_bending_moment"] == "mode_acceleration"
     peak = np.abs(b.bending_moment.values).max(axis=0)
     assert np.all(np.abs(a.bending_moment.values - b.bending_moment.values).max(axis=0) < 5e-4 * peak)
@@ -230,8 +264,9 @@ def test_moment_shapes_in_csv(unequal_spans):
     freqs["modal_mass"] = scale**2
     freqs.to_csv(spec["frequencies"], index=False)
     imported = load_modal_file(spec)
-    np.testing.assert_allclose(imported.mode_moment, beam.mode_moment, rtol=1e-9,
-                               atol=1e-9 * np.abs(beam.mode_moment).max())
+    np.testing.assert_allclose(
+        imported.mode_moment, beam.mode_moment, rtol=1e-9, atol=1e-9 * np.abs(beam.mode_moment).max()
+    )
 
 
 def test_user_mass_per_length_and_the_orthonormality_check(unequal_spans):
@@ -281,11 +316,13 @@ def test_two_dimensional_mode_moment_is_read_and_a_wrong_one_named():
     with the wrong length is a one-line error naming mode_moment, not a traceback."""
     beam = beam_modal_model([20.0], EI, M, n_modes=3, influence_lines=False)
     ds = beam.to_dataset()
-    flat = ds.assign(mode_moment=ds.mode_moment.isel(lane=0, drop=True),
-                     mode_shape=ds.mode_shape.isel(lane=0, drop=True))
+    flat = ds.assign(
+        mode_moment=ds.mode_moment.isel(lane=0, drop=True), mode_shape=ds.mode_shape.isel(lane=0, drop=True)
+    )
     np.testing.assert_array_equal(from_dataset(flat).mode_moment, beam.mode_moment)
-    wrong = ds.assign(mode_moment=ds.mode_moment.isel(lane=0, drop=True).isel(x=slice(1, None))
-                      .rename(x="x2"))
+    wrong = ds.assign(
+        mode_moment=ds.mode_moment.isel(lane=0, drop=True).isel(x=slice(1, None)).rename(x="x2")
+    )
     with pytest.raises(ScenarioError) as err:
         from_dataset(wrong)
     assert err.value.key.endswith("mode_moment")
@@ -315,19 +352,37 @@ def test_rayleigh_damping_of_beam_and_modal_file(two_span):
     spec = {"frequencies": [float(f1), float(f4)], "ratios": [0.01, 0.04]}
     from bridgevbi.bridge.build import build_bridge
 
-    built, _ = build_bridge({"spans": [30.0, 30.0], "flexural_rigidity": EI, "mass_per_length": M,
-                             "modes": 8, "rayleigh_damping": spec}, ".", 1, [12.0, 15.0, 45.0, 48.0])
+    built, _ = build_bridge(
+        {
+            "spans": [30.0, 30.0],
+            "flexural_rigidity": EI,
+            "mass_per_length": M,
+            "modes": 8,
+            "rayleigh_damping": spec,
+        },
+        ".",
+        1,
+        [12.0, 15.0, 45.0, 48.0],
+    )
     imported, _ = build_bridge({"modal_file": str(two_span["full"]), "rayleigh_damping": spec}, ".", 1)
     for model in (built, imported):
         np.testing.assert_allclose(model.damping_ratio[[0, 3]], [0.01, 0.04], rtol=1e-9)
-        np.testing.assert_allclose(model.damping_ratio,
-                                   rayleigh_damping_ratios(model.frequency, spec), rtol=1e-12)
+        np.testing.assert_allclose(
+            model.damping_ratio, rayleigh_damping_ratios(model.frequency, spec), rtol=1e-12
+        )
     with pytest.raises(ScenarioError, match="not both"):
-        build_bridge({"modal_file": str(two_span["full"]), "rayleigh_damping": spec,
-                      "damping_ratio": 0.02}, ".", 1)
+        build_bridge(
+            {"modal_file": str(two_span["full"]), "rayleigh_damping": spec, "damping_ratio": 0.02}, ".", 1
+        )
     with pytest.raises(ScenarioError, match="negative damping"):
-        build_bridge({"modal_file": str(two_span["full"]),
-                      "rayleigh_damping": {"frequencies": [f1, f4], "ratios": [0.05, 0.001]}}, ".", 1)
+        build_bridge(
+            {
+                "modal_file": str(two_span["full"]),
+                "rayleigh_damping": {"frequencies": [f1, f4], "ratios": [0.05, 0.001]},
+            },
+            ".",
+            1,
+        )
 
 
 def test_rayleigh_damping_free_vibration_decay():
@@ -340,13 +395,19 @@ def test_rayleigh_damping_free_vibration_decay():
     f = beam.frequency
     spec = {"frequencies": [float(f[0]), float(f[2])], "ratios": [0.03, 0.05]}
     dt = 1.0 / (400 * f[0])
-    sc = {"bridge": {"spans": [L], "flexural_rigidity": EI, "mass_per_length": M, "modes": 3,
-                     "rayleigh_damping": spec},
-          "vehicles": [{"model": "moving_force", "parameters": {"load": 1e5}, "speed": 20.0,
-                        "position": 0.0}],
-          "road": {"approach_length": 0.0},
-          "solver": {"time_step": dt, "free_vibration": 10.0 / f[0]},
-          "output": {"stations": [10.0], "vehicle_response": False}}
+    sc = {
+        "bridge": {
+            "spans": [L],
+            "flexural_rigidity": EI,
+            "mass_per_length": M,
+            "modes": 3,
+            "rayleigh_damping": spec,
+        },
+        "vehicles": [{"model": "moving_force", "parameters": {"load": 1e5}, "speed": 20.0, "position": 0.0}],
+        "road": {"approach_length": 0.0},
+        "solver": {"time_step": dt, "free_vibration": 10.0 / f[0]},
+        "output": {"stations": [10.0], "vehicle_response": False},
+    }
     ds = bridgevbi.simulate(sc)
     q1 = ds.modal_coordinate.sel(mode=1).values[ds.time.values > L / 20.0 + dt]
     peaks = [q1[i] for i in range(1, q1.size - 1) if q1[i - 1] < q1[i] >= q1[i + 1] and q1[i] > 0]
@@ -367,11 +428,19 @@ def test_study_bridge_takes_rayleigh_damping():
 
     schema_path = Path(__file__).resolve().parents[1] / "workflow" / "schemas" / "config.schema.yaml"
     rayleigh = {"frequencies": [2.0, 10.0], "ratios": [0.02, 0.02]}
-    config = {"bridges": [{"name": "a", "spans": [20.0], "flexural_rigidity": 1e10,
-                           "mass_per_length": 1e4, "rayleigh_damping": rayleigh},
-                          {"name": "b", "spans": [20.0], "flexural_rigidity": 1e10,
-                           "mass_per_length": 1e4}],
-              "traffic": [{"name": "t"}]}
+    config = {
+        "bridges": [
+            {
+                "name": "a",
+                "spans": [20.0],
+                "flexural_rigidity": 1e10,
+                "mass_per_length": 1e4,
+                "rayleigh_damping": rayleigh,
+            },
+            {"name": "b", "spans": [20.0], "flexural_rigidity": 1e10, "mass_per_length": 1e4},
+        ],
+        "traffic": [{"name": "t"}],
+    }
     validate(config, str(schema_path), set_default=True)
     assert "damping_ratio" not in config["bridges"][0]
     assert config["bridges"][1]["damping_ratio"] == 0.02

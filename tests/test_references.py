@@ -31,12 +31,12 @@ YY = dict(
     damping=0.0,
     speed=100.0 / 3.6,
 )
-BEAM = dict(length=YY["length"], flexural_rigidity=YY["flexural_rigidity"],
-            mass_per_length=YY["mass_per_length"])
+BEAM = dict(
+    length=YY["length"], flexural_rigidity=YY["flexural_rigidity"], mass_per_length=YY["mass_per_length"]
+)
 
 
-def _speed_for_alpha(alpha, L=BEAM["length"], EI=BEAM["flexural_rigidity"],
-                     m=BEAM["mass_per_length"]):
+def _speed_for_alpha(alpha, L=BEAM["length"], EI=BEAM["flexural_rigidity"], m=BEAM["mass_per_length"]):
     f1 = simply_supported_frequencies(L, EI, m, 1) / (2 * np.pi)
     return alpha * 2.0 * f1 * L
 
@@ -123,10 +123,8 @@ def test_fryba_against_numerical_integration(alpha, zeta):
         return np.concatenate([qd, f - 2 * zeta * om * qd - om**2 * q])
 
     t = np.linspace(0, T + 2 / f1, 801)
-    s1 = solve_ivp(rhs, (0, T), np.zeros(2 * N), method="DOP853", rtol=1e-11, atol=1e-16,
-                   dense_output=True)
-    s2 = solve_ivp(rhs, (T, t[-1]), s1.y[:, -1], method="DOP853", rtol=1e-11, atol=1e-16,
-                   dense_output=True)
+    s1 = solve_ivp(rhs, (0, T), np.zeros(2 * N), method="DOP853", rtol=1e-11, atol=1e-16, dense_output=True)
+    s2 = solve_ivp(rhs, (T, t[-1]), s1.y[:, -1], method="DOP853", rtol=1e-11, atol=1e-16, dense_output=True)
     Y = np.where(t <= T, s1.sol(np.minimum(t, T)), s2.sol(np.maximum(t, T)))
     for x in (L / 2, 0.3 * L):
         w_num = np.sin(n * np.pi * x / L) @ Y[:N]
@@ -142,8 +140,7 @@ def test_fryba_damped_branch_matches_undamped_branch():
         v = _speed_for_alpha(alpha)
         t = np.linspace(0, 3 * L / v, 500)
         a = fryba_moving_force_displacement(0.4 * L, t, L, EI, m, v, 1.0, n_terms=50)
-        b = fryba_moving_force_displacement(0.4 * L, t, L, EI, m, v, 1.0, n_terms=50,
-                                            damping_ratio=1e-14)
+        b = fryba_moving_force_displacement(0.4 * L, t, L, EI, m, v, 1.0, n_terms=50, damping_ratio=1e-14)
         assert np.max(np.abs(a - b)) < 1e-10 * np.max(np.abs(a))
 
 
@@ -194,7 +191,8 @@ def test_sprung_mass_yang_yau_case(yy20):
     assert r["midspan_displacement"][i] == pytest.approx(-2.4073e-3, abs=2e-7)
     assert r["time"][i] == pytest.approx(0.371, abs=2e-3)
     w_static = static_midspan_deflection_point_load(
-        YY["length"], YY["flexural_rigidity"], YY["sprung_mass"] * GRAVITY)
+        YY["length"], YY["flexural_rigidity"], YY["sprung_mass"] * GRAVITY
+    )
     assert 1.0 < -r["midspan_displacement"][i] / w_static < 1.15
 
 
@@ -202,8 +200,11 @@ def test_sprung_mass_mode_convergence(yy20):
     r40 = sprung_mass_on_beam(**YY, n_modes=40)
     a, b = yy20["midspan_displacement"], r40["midspan_displacement"]
     assert np.max(np.abs(a - b)) < 1e-4 * np.max(np.abs(b))
-    np.testing.assert_allclose(yy20["mass_displacement"], r40["mass_displacement"],
-                               atol=1e-4 * np.max(np.abs(r40["mass_displacement"])))
+    np.testing.assert_allclose(
+        yy20["mass_displacement"],
+        r40["mass_displacement"],
+        atol=1e-4 * np.max(np.abs(r40["mass_displacement"])),
+    )
 
 
 def test_sprung_mass_soft_spring_is_moving_force():
@@ -235,8 +236,7 @@ def test_sprung_mass_quasi_static_crossing():
     L, EI, m = BEAM["length"], BEAM["flexural_rigidity"], BEAM["mass_per_length"]
     mv, k = YY["sprung_mass"], YY["stiffness"]
     c = 2 * 0.05 * np.sqrt(k * mv)
-    r = sprung_mass_on_beam(L, EI, m, mv, k, c, 1.0, n_modes=5, n_out=501,
-                            beam_damping_ratio=0.02)
+    r = sprung_mass_on_beam(L, EI, m, mv, k, c, 1.0, n_modes=5, n_out=501, beam_damping_ratio=0.02)
     i = np.argmin(np.abs(r["contact_position"] - L / 2))
     P = mv * GRAVITY
     w_static = -2 * P * L**3 / (np.pi**4 * EI) * (1 + 1 / 3**4 + 1 / 5**4)
@@ -259,18 +259,40 @@ def _fe_frequencies(spans, EI, m, n_freq, n_el=60):
     M = np.zeros((ndof, ndof))
     for s, (Ls, EIs, ms) in enumerate(zip(spans, EI, m)):
         h = Ls / n_el
-        ke = EIs / h**3 * np.array([[12, 6 * h, -12, 6 * h], [6 * h, 4 * h * h, -6 * h, 2 * h * h],
-                                    [-12, -6 * h, 12, -6 * h], [6 * h, 2 * h * h, -6 * h, 4 * h * h]])
-        me = ms * h / 420 * np.array([[156, 22 * h, 54, -13 * h], [22 * h, 4 * h * h, 13 * h, -3 * h * h],
-                                      [54, 13 * h, 156, -22 * h], [-13 * h, -3 * h * h, -22 * h, 4 * h * h]])
+        ke = (
+            EIs
+            / h**3
+            * np.array(
+                [
+                    [12, 6 * h, -12, 6 * h],
+                    [6 * h, 4 * h * h, -6 * h, 2 * h * h],
+                    [-12, -6 * h, 12, -6 * h],
+                    [6 * h, 2 * h * h, -6 * h, 4 * h * h],
+                ]
+            )
+        )
+        me = (
+            ms
+            * h
+            / 420
+            * np.array(
+                [
+                    [156, 22 * h, 54, -13 * h],
+                    [22 * h, 4 * h * h, 13 * h, -3 * h * h],
+                    [54, 13 * h, 156, -22 * h],
+                    [-13 * h, -3 * h * h, -22 * h, 4 * h * h],
+                ]
+            )
+        )
         for e in range(n_el):
             d = 2 * (s * n_el + e) + np.arange(4)
             K[np.ix_(d, d)] += ke
             M[np.ix_(d, d)] += me
     fixed = [2 * (s * n_el) for s in range(spans.size + 1)]
     free = np.setdiff1d(np.arange(ndof), fixed)
-    w2 = eigh(K[np.ix_(free, free)], M[np.ix_(free, free)], eigvals_only=True,
-              subset_by_index=[0, n_freq - 1])
+    w2 = eigh(
+        K[np.ix_(free, free)], M[np.ix_(free, free)], eigvals_only=True, subset_by_index=[0, n_freq - 1]
+    )
     return np.sqrt(w2) / (2 * np.pi)
 
 
@@ -343,7 +365,7 @@ def test_many_equal_spans_cluster_multiplicity():
 def test_pycba_sign_conventions():
     """pycba on a simple span, P = 1 kN downward at midspan: M = +P L/4
     (sagging positive) and D = -P L^3/(48 EI) (upward positive)."""
-    import pycba
+    import pycba  # deferred: pycba imports matplotlib (1.6 s), for this test only
 
     L, EI, P = 10.0, 2e8, 1000.0
     ba = pycba.BeamAnalysis([L], EI, [-1, 0, -1, 0], [[1, 2, P, L / 2]])
@@ -367,7 +389,7 @@ def test_influence_line_pycba_vs_closed_form(response, station):
 def test_closed_form_values_and_reciprocity():
     L, EI = 20.0, 1e9
     w = influence_line_closed_form_simply_supported(L, EI, L / 2, [L / 2], "displacement")
-    assert w[0] == pytest.approx(-L**3 / (48 * EI), rel=1e-14)
+    assert w[0] == pytest.approx(-(L**3) / (48 * EI), rel=1e-14)
     M = influence_line_closed_form_simply_supported(L, EI, L / 2, [L / 2], "bending_moment")
     assert M[0] == pytest.approx(L / 4, rel=1e-14)
     x = np.linspace(0, L, 17)

@@ -7,6 +7,7 @@ standard errors wide so that they would also hold for other seeds.
 
 from __future__ import annotations
 
+import itertools
 import re
 
 import numpy as np
@@ -44,8 +45,7 @@ def band_variance_w2(gd_n0, n_low, n_high):
 def test_class_values_match_iso8608_table():
     # Geometric means of ISO 8608 Table 1 (Gd(n0) in 1e-6 m^3), typed from the standard;
     # decimal -> float conversion only, hence EXACT.
-    table = {"A": 16, "B": 64, "C": 256, "D": 1024, "E": 4096, "F": 16384, "G": 65536,
-             "H": 262144}
+    table = {"A": 16, "B": 64, "C": 256, "D": 1024, "E": 4096, "F": 16384, "G": 65536, "H": 262144}
     assert set(ISO8608_CLASSES) == set(table)
     for letter, value in table.items():
         assert ISO8608_CLASSES[letter] == pytest.approx(value * 1e-6, rel=EXACT)
@@ -107,8 +107,7 @@ def test_welch_psd_follows_iso_spectrum_in_mid_band():
     dx = 0.05
     gd = ISO8608_CLASSES["B"]
     period = roughness_components(0.0, 1.0, rng(0), road_class="B", dx=dx).period
-    profile = build_road_profile({"roughness": {"class": "B", "seed": 2024}}, 2, 0.0,
-                                 period - dx, rng=None)
+    profile = build_road_profile({"roughness": {"class": "B", "seed": 2024}}, 2, 0.0, period - dx, rng=None)
     f, p = signal.welch(profile.elevation, fs=1.0 / dx, nperseg=2048, axis=-1)
     p = p.mean(axis=0)
     mid = (f >= 0.05) & (f <= 5.0)
@@ -117,7 +116,7 @@ def test_welch_psd_follows_iso_spectrum_in_mid_band():
     slope = np.polyfit(np.log(f[mid]), np.log(p[mid]), 1)[0]
     assert slope == pytest.approx(-2.0, abs=0.05)
     edges = 0.05 * 2.0 ** np.arange(0, 7)
-    for lo, hi in zip(edges[:-1], edges[1:]):
+    for lo, hi in itertools.pairwise(edges):
         octave = (f[mid] >= lo) & (f[mid] < hi)
         assert ratio[octave].mean() == pytest.approx(1.0, abs=0.2), (lo, hi)
 
@@ -125,7 +124,7 @@ def test_welch_psd_follows_iso_spectrum_in_mid_band():
 def test_generate_roughness_grid_and_gd_n0_alternative():
     # gd_n0 equal to the class value must give the identical realisation (same draws).
     x1, r1 = generate_roughness(0.0, 10.0, rng(3), road_class="d")
-    x2, r2 = generate_roughness(0.0, 10.0, rng(3), gd_n0=1024e-6)
+    _x2, r2 = generate_roughness(0.0, 10.0, rng(3), gd_n0=1024e-6)
     np.testing.assert_array_equal(r1, r2)
     assert x1.size == 201 and x1[-1] == pytest.approx(10.0, abs=1e-12)
     # A span that is not a multiple of dx is covered by one extra point.
@@ -177,8 +176,7 @@ def test_feature_shapes_at_known_points():
     np.testing.assert_allclose(ramp, [0, 0, 0.005, 0.01, 0.02, 0.02], rtol=EXACT, atol=EXACT)
     step = feature_elevation(x, {"kind": "step", "position": 2.0, "height": -0.01})
     np.testing.assert_array_equal(step, [0, 0, 0, -0.01, -0.01, -0.01])
-    bump = feature_elevation(x, {"kind": "bump", "position": 2.0, "length": 2.0,
-                                 "height": 0.04})
+    bump = feature_elevation(x, {"kind": "bump", "position": 2.0, "length": 2.0, "height": 0.04})
     # centre: h; quarter-length off centre: h/2; ends of the bump and beyond: 0.
     np.testing.assert_allclose(bump, [0, 0, 0.02, 0.04, 0, 0], rtol=EXACT, atol=EXACT)
     sine = feature_elevation(
@@ -190,12 +188,12 @@ def test_feature_shapes_at_known_points():
 
 
 def test_inline_profile_interpolation_offset_and_extend():
-    feature = {"kind": "profile", "x": [0.0, 1.0, 3.0], "elevation": [0.0, 0.01, -0.01],
-               "offset": 10.0}
+    feature = {"kind": "profile", "x": [0.0, 1.0, 3.0], "elevation": [0.0, 0.01, -0.01], "offset": 10.0}
     x = np.array([9.0, 10.0, 10.5, 12.0, 13.0, 14.0])
     # Linear interpolation by hand; zero outside the shifted range by default.
-    np.testing.assert_allclose(feature_elevation(x, feature), [0, 0, 0.005, 0, -0.01, 0],
-                               rtol=EXACT, atol=EXACT)
+    np.testing.assert_allclose(
+        feature_elevation(x, feature), [0, 0, 0.005, 0, -0.01, 0], rtol=EXACT, atol=EXACT
+    )
     held = feature_elevation(x, {**feature, "extend": "hold"})
     np.testing.assert_allclose(held, [0, 0, 0.005, 0, -0.01, -0.01], rtol=EXACT, atol=EXACT)
 
@@ -205,8 +203,12 @@ def test_csv_profile_relative_to_base_dir(tmp_path):
     road = {"features": [{"kind": "profile", "file": "joint.csv", "offset": 20.0}]}
     p = build_road_profile(road, 1, 0.0, 40.0, rng=None, base_dir=tmp_path)
     # Triangle of height 3 mm between 20 and 21 m: hand values, EXACT.
-    np.testing.assert_allclose(p.elevation_at(0, [19.0, 20.25, 20.5, 20.75, 22.0]),
-                               [0, 0.0015, 0.003, 0.0015, 0], rtol=EXACT, atol=EXACT)
+    np.testing.assert_allclose(
+        p.elevation_at(0, [19.0, 20.25, 20.5, 20.75, 22.0]),
+        [0, 0.0015, 0.003, 0.0015, 0],
+        rtol=EXACT,
+        atol=EXACT,
+    )
 
 
 def test_feature_lanes_and_sum_with_roughness():
@@ -226,8 +228,7 @@ def test_smoothing_turns_step_into_ramp_of_patch_length(patch):
     # On the grid the step lies between 10.0 and 10.05 m (first sample >= 10.01 is 10.05),
     # i.e. at 10.025 m.  The patch average over [x - a/2, x + a/2] of that step is a linear
     # ramp of length a centred there; it holds at the grid points to rounding (EXACT).
-    road = {"features": [{"kind": "step", "position": 10.01, "height": 0.02}],
-            "tyre_patch_length": patch}
+    road = {"features": [{"kind": "step", "position": 10.01, "height": 0.02}], "tyre_patch_length": patch}
     p = build_road_profile(road, 1, 0.0, 20.0, rng=None)
     expected = 0.02 * np.clip((p.x - 10.025) / patch + 0.5, 0.0, 1.0)
     np.testing.assert_allclose(p.elevation[0], expected, rtol=0, atol=EXACT)
@@ -256,8 +257,9 @@ def test_elevation_and_slope_interpolation():
     np.testing.assert_allclose(p.elevation_at(1, q), np.interp(q, x, e[1]), atol=1e-15)
     # Slope of the chord of x^2 over [x_i, x_i + dx] is x_i + x_{i+1}; at x = 10 the last
     # segment [9.9, 10] is used.
-    np.testing.assert_allclose(p.slope_at(0, [0.05, 3.33, 9.99, 10.0]),
-                               [0.1, 3.3 + 3.4, 9.9 + 10.0, 9.9 + 10.0], rtol=1e-9)
+    np.testing.assert_allclose(
+        p.slope_at(0, [0.05, 3.33, 9.99, 10.0]), [0.1, 3.3 + 3.4, 9.9 + 10.0, 9.9 + 10.0], rtol=1e-9
+    )
     assert np.ndim(p.elevation_at(0, 2.0)) == 0
     with pytest.raises(ValueError, match="outside"):
         p.elevation_at(0, [10.5])
@@ -292,28 +294,34 @@ BAD_ROADS = [
     ({"features": {"kind": "step"}}, "road.features", "list of feature"),
     (_feature(kind="pothole"), r"road.features[0].kind", "expected one of"),
     (_feature(position=1.0), r"road.features[0].kind", "missing"),
-    (_feature(kind="bump", position=1.0, length=0.0, height=0.01),
-     "road.features[0].length", "positive number [m], got 0.0"),
-    (_feature(kind="ramp", start=2.0, end=2.0, height=0.01), "road.features[0].end",
-     "greater than start"),
-    (_feature(kind="sine", start=0.0, end=5.0, amplitude=0.005),
-     "road.features[0].wavelength", "missing"),
-    (_feature(kind="step", position=1.0, height=float("inf")), "road.features[0].height",
-     "finite number"),
-    (_feature(kind="step", position="5e-3", height=0.01), "road.features[0].position",
-     "5.0e-3"),
-    (_feature(kind="step", position=1.0, height=0.01, depth=2), "road.features[0].depth",
-     "unknown key"),
-    (_feature(kind="step", position=1.0, height=0.01, lanes=[2]), "road.features[0].lanes[0]",
-     "lane indices 0 to 1"),
-    (_feature(kind="profile", x=[0.0, 2.0, 1.0], elevation=[0, 0, 0]), "road.features[0].x",
-     "strictly increasing"),
-    (_feature(kind="profile", x=[0.0, 1.0], elevation=[0.0]), "road.features[0].x",
-     "equal numbers"),
+    (
+        _feature(kind="bump", position=1.0, length=0.0, height=0.01),
+        "road.features[0].length",
+        "positive number [m], got 0.0",
+    ),
+    (_feature(kind="ramp", start=2.0, end=2.0, height=0.01), "road.features[0].end", "greater than start"),
+    (_feature(kind="sine", start=0.0, end=5.0, amplitude=0.005), "road.features[0].wavelength", "missing"),
+    (_feature(kind="step", position=1.0, height=float("inf")), "road.features[0].height", "finite number"),
+    (_feature(kind="step", position="5e-3", height=0.01), "road.features[0].position", "5.0e-3"),
+    (_feature(kind="step", position=1.0, height=0.01, depth=2), "road.features[0].depth", "unknown key"),
+    (
+        _feature(kind="step", position=1.0, height=0.01, lanes=[2]),
+        "road.features[0].lanes[0]",
+        "lane indices 0 to 1",
+    ),
+    (
+        _feature(kind="profile", x=[0.0, 2.0, 1.0], elevation=[0, 0, 0]),
+        "road.features[0].x",
+        "strictly increasing",
+    ),
+    (_feature(kind="profile", x=[0.0, 1.0], elevation=[0.0]), "road.features[0].x", "equal numbers"),
     (_feature(kind="profile"), "road.features[0]", "either 'file'"),
     (_feature(kind="profile", file="nowhere.csv"), "road.features[0].file", "not found"),
-    (_feature(kind="profile", x=[0, 1], elevation=[0, 0], extend="mirror"),
-     "road.features[0].extend", "'zero' or 'hold'"),
+    (
+        _feature(kind="profile", x=[0, 1], elevation=[0, 0], extend="mirror"),
+        "road.features[0].extend",
+        "'zero' or 'hold'",
+    ),
 ]
 
 
@@ -336,8 +344,12 @@ def test_errors_name_the_key(road, key, text):
 )
 def test_csv_errors_name_the_key(tmp_path, content, text):
     (tmp_path / "p.csv").write_text(content)
-    road = {"features": [{"kind": "step", "position": 0.0, "height": 0.0},
-                         {"kind": "profile", "file": str(tmp_path / "p.csv")}]}
+    road = {
+        "features": [
+            {"kind": "step", "position": 0.0, "height": 0.0},
+            {"kind": "profile", "file": str(tmp_path / "p.csv")},
+        ]
+    }
     with pytest.raises(ScenarioError, match=re.escape(text)) as info:
         build_road_profile(road, 1, 0.0, 10.0, rng=None)
     assert info.value.key == "road.features[1].file"
@@ -352,7 +364,7 @@ def test_generate_roughness_argument_errors():
         generate_roughness(10.0, 10.0, rng(), road_class="A")
     with pytest.raises(ScenarioError, match=re.escape("dx: expected a positive number [m]")):
         generate_roughness(0.0, 10.0, rng(), road_class="A", dx=-0.1)
-    with pytest.raises(ScenarioError, match="numpy.random.Generator"):
+    with pytest.raises(ScenarioError, match=r"numpy\.random\.Generator"):
         generate_roughness(0.0, 10.0, 42, road_class="A")
     with pytest.raises(ScenarioError, match="rng"):
         build_road_profile({"roughness": "A"}, 1, 0.0, 10.0, rng=None)

@@ -58,7 +58,7 @@ def _check_samples(t, x, v, a, ref=None):
     assert np.abs(np.diff(a[:-1])).max() <= JERK * DT + 1e-9
     # x, v are the exact samples of the piecewise quadratic with accelerations a
     h = np.diff(t)
-    np.testing.assert_allclose(x[1:], x[:-1] + v[:-1] * h + 0.5 * a[:-1] * h ** 2, atol=1e-9)
+    np.testing.assert_allclose(x[1:], x[:-1] + v[:-1] * h + 0.5 * a[:-1] * h**2, atol=1e-9)
     np.testing.assert_allclose(v[1:], np.maximum(v[:-1] + a[:-1] * h, 0), atol=1e-9)
     if ref is not None:
         assert np.all(x <= ref + 1e-9)
@@ -87,15 +87,15 @@ def test_sudden_automaton_stop_is_anticipated():
     tt, x, v, a = smooth_trajectory(t, s, return_speed=True)
     _check_samples(tt, x, v, a, np.interp(tt, t, s))
     assert x.max() <= 300.0 + 1e-9
-    assert v[-1] == 0.0 and x[-1] > 300.0 - 1.0           # comes to rest just behind S
-    assert (a < -D_MAX + 0.2).any()                         # braking at the limit, early
+    assert v[-1] == 0.0 and x[-1] > 300.0 - 1.0  # comes to rest just behind S
+    assert (a < -D_MAX + 0.2).any()  # braking at the limit, early
     _pchip_check(tt, x)
 
 
 def test_standing_and_upper_bound():
     t = np.arange(0.0, 20.0)
     tt, x = smooth_trajectory(t, np.full(t.size, 12.0))
-    np.testing.assert_allclose(x, 12.0 - 6.0 * DT ** 2 / 8, atol=1e-6)   # less the margin
+    np.testing.assert_allclose(x, 12.0 - 6.0 * DT**2 / 8, atol=1e-6)  # less the margin
     # an upper bound (a leader's rear that stops at 150 m) is respected
     s = 20.0 * t
     grid = output_grid(t, DT)
@@ -105,17 +105,20 @@ def test_standing_and_upper_bound():
     _pchip_check(tt, x)
 
 
-@pytest.mark.parametrize("kwargs, key", [
-    ({"time": [0, 1, 1], "position": [0, 1, 2]}, "trajectory.time"),
-    ({"time": [0, 1, 2], "position": [0, 2, 1]}, "trajectory.position"),
-    ({"time": [0, 1], "position": [0, 1, 2]}, "trajectory"),
-    ({"time": [0, 1, 2], "position": [0, np.nan, 2]}, "trajectory"),
-    ({"max_acceleration": -1.0}, "max_acceleration"),
-    ({"max_deceleration": 0.0}, "max_deceleration"),
-    ({"dt_out": 2.0}, "dt_out"),
-    ({"max_lead": -1.0}, "max_lead"),
-    ({"upper": [1.0, 2.0]}, "upper"),
-])
+@pytest.mark.parametrize(
+    "kwargs, key",
+    [
+        ({"time": [0, 1, 1], "position": [0, 1, 2]}, "trajectory.time"),
+        ({"time": [0, 1, 2], "position": [0, 2, 1]}, "trajectory.position"),
+        ({"time": [0, 1], "position": [0, 1, 2]}, "trajectory"),
+        ({"time": [0, 1, 2], "position": [0, np.nan, 2]}, "trajectory"),
+        ({"max_acceleration": -1.0}, "max_acceleration"),
+        ({"max_deceleration": 0.0}, "max_deceleration"),
+        ({"dt_out": 2.0}, "dt_out"),
+        ({"max_lead": -1.0}, "max_lead"),
+        ({"upper": [1.0, 2.0]}, "upper"),
+    ],
+)
 def test_bad_input_names_the_key(kwargs, key):
     args = {"time": [0.0, 1.0, 2.0], "position": [0.0, 7.5, 15.0], **kwargs}
     with pytest.raises(ScenarioError) as err:
@@ -156,8 +159,9 @@ def test_lane_smoothing_never_overlaps(busy, direction, min_gap):
     t, ids, x, ln, gaps = _recomputed_gaps(sm, length, L)
     assert gaps.min() >= min_gap - 1e-9
     assert sm.gap_m.min() >= min_gap - 1e-9
-    np.testing.assert_allclose(sm.gap_m.to_numpy().reshape(ids.size, t.size)[np.isfinite(gaps)],
-                               gaps[np.isfinite(gaps)], atol=1e-6)
+    np.testing.assert_allclose(
+        sm.gap_m.to_numpy().reshape(ids.size, t.size)[np.isfinite(gaps)], gaps[np.isfinite(gaps)], atol=1e-6
+    )
     # between the samples: PCHIP of each vehicle against PCHIP of the one ahead at t_k
     fine = np.linspace(t[0], t[-1], 10 * (t.size - 1) + 1)
     xs = np.array([PchipInterpolator(t, xi)(fine) for xi in x])
@@ -175,9 +179,13 @@ def test_lane_smoothing_never_overlaps(busy, direction, min_gap):
             worst = min(worst, (d - length[ahead][:, None]).min())
     assert worst >= min_gap - 0.01
     # physics of every vehicle, and what the engine sees
-    for vid, g in list(sm.groupby("vehicle_id"))[::4]:
-        _check_samples(g.time_s.to_numpy(), g.position_m.to_numpy(), g.speed_mps.to_numpy(),
-                       g.acceleration_mps2.to_numpy())
+    for _vid, g in list(sm.groupby("vehicle_id"))[::4]:
+        _check_samples(
+            g.time_s.to_numpy(),
+            g.position_m.to_numpy(),
+            g.speed_mps.to_numpy(),
+            g.acceleration_mps2.to_numpy(),
+        )
         _pchip_check(g.time_s.to_numpy(), g.position_m.to_numpy())
     # it is still the automaton's traffic: mean speed within 5 %, lanes mostly the same
     assert sm.speed_mps.mean() == pytest.approx(part.speed_mps.mean(), rel=0.05)
@@ -189,14 +197,14 @@ def test_lane_smoothing_never_overlaps(busy, direction, min_gap):
 def test_lane_smoothing_input_errors(busy):
     df = busy.trajectories
     with pytest.raises(ScenarioError) as err:
-        smooth_lane(df)                                        # two directions
+        smooth_lane(df)  # two directions
     assert err.value.key == "trajectories.direction"
     part = df[df.direction == 1].iloc[:-1].copy()
     part.attrs = dict(df.attrs)
     with pytest.raises(ScenarioError) as err:
         smooth_lane(part)
     assert err.value.key == "trajectories"
-    part = df[df.direction == 1].copy()                        # attrs lost, no lengths
+    part = df[df.direction == 1].copy()  # attrs lost, no lengths
     with pytest.raises(ScenarioError) as err:
         smooth_lane(part.drop(columns="class"), road_length=1000.0)
     assert err.value.key == "vehicle_length"
@@ -238,18 +246,27 @@ def test_engine_vehicles_mapping(busy):
     # the passages are on the road during the window
     on = passages[np.isfinite(passages.t_enter)]
     assert (on.t_enter <= window[1] - window[0]).all()
-    data, _ = load_scenario({"bridge": {"spans": [x_e - x_s], "flexural_rigidity": 1e10,
-                                        "mass_per_length": 1e4},
-                             "vehicles": vehicles[:5]})
+    data, _ = load_scenario(
+        {
+            "bridge": {"spans": [x_e - x_s], "flexural_rigidity": 1e10, "mass_per_length": 1e4},
+            "vehicles": vehicles[:5],
+        }
+    )
     assert len(data["vehicles"]) == 5
 
 
 def test_engine_vehicles_raw_and_errors(busy):
     df = busy.trajectories
     # without smoothing the positions are the automaton's, lap by lap
-    vehicles, passages = trajectories_to_vehicles(df[df.direction == -1], MODELS, 0.0, 100.0,
-                                                  window=(0.0, 30.0), smooth=False,
-                                                  road_length=df.attrs["road_length"])
+    vehicles, passages = trajectories_to_vehicles(
+        df[df.direction == -1],
+        MODELS,
+        0.0,
+        100.0,
+        window=(0.0, 30.0),
+        smooth=False,
+        road_length=df.attrs["road_length"],
+    )
     g = df[(df.vehicle_id == passages.vehicle_id.iloc[0])].set_index("time_s").position_m
     veh, row = vehicles[0], passages.iloc[0]
     L, a = df.attrs["road_length"], (df.attrs["road_length"] - 100.0) / 2

@@ -64,10 +64,16 @@ def _histories(sample=7):
     shape = np.sin(np.pi * x / 20.0)
     static = -1e-3 * np.sin(np.pi * np.clip(t / 2.0, 0.0, 1.0))[:, None] * shape
     dyn = static * (1.0 + 0.1 * np.sin(2 * np.pi * 4.0 * t))[:, None]
-    ds = xr.Dataset({"displacement": (("step", "station"), dyn), "static_displacement": (("step", "station"), static),
-                     "bending_moment": (("step", "station"), -1e9 * dyn),
-                     "static_bending_moment": (("step", "station"), -1e9 * static),
-                     "time": ("step", t)}, coords={"station": x, "step": np.arange(t.size)})
+    ds = xr.Dataset(
+        {
+            "displacement": (("step", "station"), dyn),
+            "static_displacement": (("step", "station"), static),
+            "bending_moment": (("step", "station"), -1e9 * dyn),
+            "static_bending_moment": (("step", "station"), -1e9 * static),
+            "time": ("step", t),
+        },
+        coords={"station": x, "step": np.arange(t.size)},
+    )
     ds = ds.where(ds.step < 300)  # the NaN padding of a shorter event
     return ds.expand_dims(sample=[sample])
 
@@ -77,10 +83,16 @@ def test_daf_by_road_class(samples, tmp_path):
     fig = plot_daf_by_road_class(samples, path=path)
     assert isinstance(fig, Figure)
     # one panel per bridge (rows, alphabetical) and response (columns)
-    assert _titles(fig) == ["cont3x40: displacement", "cont3x40: bending moment", "ss20: displacement",
-                            "ss20: bending moment"]
-    assert _labels(fig)[:2] == [("Road roughness class (ISO 8608)", "DAF of displacement [-]"),
-                                ("Road roughness class (ISO 8608)", "DAF of bending moment [-]")]
+    assert _titles(fig) == [
+        "cont3x40: displacement",
+        "cont3x40: bending moment",
+        "ss20: displacement",
+        "ss20: bending moment",
+    ]
+    assert _labels(fig)[:2] == [
+        ("Road roughness class (ISO 8608)", "DAF of displacement [-]"),
+        ("Road roughness class (ISO 8608)", "DAF of bending moment [-]"),
+    ]
     cont, ss = fig.axes[0], fig.axes[2]
     assert [t.get_text() for t in ss.get_xticklabels()] == ["A", "B", "C"]
     # every station of the bridge: both of cont3x40 (not only the governing 20 m), in its legend only
@@ -109,7 +121,7 @@ def test_daf_vs_speed(samples, tmp_path):
     ss = fig.axes[2]
     assert _legend(ss) == ["x = 10 m", "5-95 % (bands of n >= 20)"]
     bars = [line for line in ss.lines if line.get_linewidth() == 2.2]
-    assert len(bars) == 4   # one mean bar per designed speed
+    assert len(bars) == 4  # one mean bar per designed speed
     x = samples.daf_displacement.sel(station=10.0).values
     on = samples.bridge.values == "ss20"
     for speed, bar in zip((40.0, 60.0, 80.0, 100.0), bars):
@@ -134,8 +146,11 @@ def test_daf_vs_weight_rings_the_heavy_events(samples, tmp_path):
     path = tmp_path / "weight.png"
     fig = plot_daf_vs_weight(samples, path=path)
     # one panel per bridge and station (rows) and response (columns)
-    assert _titles(fig)[::2] == ["cont3x40: displacement, x = 20 m", "cont3x40: displacement, x = 60 m",
-                                 "ss20: displacement, x = 10 m"]
+    assert _titles(fig)[::2] == [
+        "cont3x40: displacement, x = 20 m",
+        "cont3x40: displacement, x = 60 m",
+        "ss20: displacement, x = 10 m",
+    ]
     assert _labels(fig)[0] == ("Total gross weight of the event [kN]", "DAF of displacement [-]")
     ax = fig.axes[4]
     filled = [c for c in ax.collections if isinstance(c, PathCollection) and len(c.get_facecolors())]
@@ -146,8 +161,9 @@ def test_daf_vs_weight_rings_the_heavy_events(samples, tmp_path):
     static = samples.peak_static_displacement.sel(station=10.0).values[on]
     heavy = static >= np.quantile(static, 0.9)
     (ring,) = rings
-    np.testing.assert_allclose(np.sort(ring.get_offsets()[:, 0]),
-                               np.sort(samples.total_weight.values[on][heavy] / 1e3))
+    np.testing.assert_allclose(
+        np.sort(ring.get_offsets()[:, 0]), np.sort(samples.total_weight.values[on][heavy] / 1e3)
+    )
     assert _legend(ax) == ["single", "following", "side by side", "opposing", f"heavy event ({heavy.sum()})"]
     assert "top 10 %" in figure_caption(fig)
     _png_ok(path)
@@ -156,9 +172,11 @@ def test_daf_vs_weight_rings_the_heavy_events(samples, tmp_path):
 def test_dynamic_increment_in_physical_units(samples, tmp_path):
     path = tmp_path / "increment.png"
     fig = plot_dynamic_increment(samples, path=path)
-    assert _labels(fig)[:2] == [("max|static| [mm]", "max|dynamic| - max|static| [mm]"),
-                                ("max|static| [kN m]", "max|dynamic| - max|static| [kN m]")]
-    ax = fig.axes[5]    # ss20, x = 10 m, bending moment
+    assert _labels(fig)[:2] == [
+        ("max|static| [mm]", "max|dynamic| - max|static| [mm]"),
+        ("max|static| [kN m]", "max|dynamic| - max|static| [kN m]"),
+    ]
+    ax = fig.axes[5]  # ss20, x = 10 m, bending moment
     on = samples.bridge.values == "ss20"
     static = samples.peak_static_bending_moment.sel(station=10.0).values[on]
     dyn = samples.peak_bending_moment.sel(station=10.0).values[on]
@@ -217,10 +235,22 @@ def _mini_study(tmp_path):
     bridge = {"spans": [10.0], "flexural_rigidity": 5e9, "mass_per_length": 6000.0, "modes": 3}
     road = {"roughness": "A", "approach_length": 5.0}
     vehicle = {"model": "M1", "speed": 15.0, "position": -5.0}
-    scenarios = [{"bridge": bridge, "road": road, "vehicles": [vehicle], "solver": {"time_step": 0.005},
-                  "output": {"stations": [5.0], "vehicle_response": False}},
-                 {"bridge": bridge, "road": road, "vehicles": [vehicle, {**vehicle, "position": -12.0}],
-                  "solver": {"time_step": 0.005}, "output": {"stations": [5.0], "vehicle_response": False}}]
+    scenarios = [
+        {
+            "bridge": bridge,
+            "road": road,
+            "vehicles": [vehicle],
+            "solver": {"time_step": 0.005},
+            "output": {"stations": [5.0], "vehicle_response": False},
+        },
+        {
+            "bridge": bridge,
+            "road": road,
+            "vehicles": [vehicle, {**vehicle, "position": -12.0}],
+            "solver": {"time_step": 0.005},
+            "output": {"stations": [5.0], "vehicle_response": False},
+        },
+    ]
     metadata = [{"bridge": "b10", "road_class": "A"}, {"bridge": "b10", "road_class": "A"}]
     root = np.random.SeedSequence(77).spawn(2)[1]
     samples = run_samples(scenarios, tmp_path / "chunks", metadata=metadata, seed=root)
@@ -234,12 +264,15 @@ def test_resimulated_sample_matches_the_study_and_marks_the_vehicles(tmp_path):
     front axle starts 5 m before a 10 m deck enters after 5/15 s."""
     design, samples = _mini_study(tmp_path)
     event = resimulate_sample(design, samples, 1)
-    np.testing.assert_allclose(np.abs(event.displacement.values).max(axis=0),
-                               samples.peak_displacement.sel(sample=1).values, rtol=1e-9)
+    np.testing.assert_allclose(
+        np.abs(event.displacement.values).max(axis=0),
+        samples.peak_displacement.sel(sample=1).values,
+        rtol=1e-9,
+    )
     assert json.loads(event.attrs["sample_metadata"])["road_class"] == "A"
     times = vehicle_deck_times(event)
     assert len(times) == 2
-    assert times[0][0] == pytest.approx(5.0 / 15.0, abs=0.0051)    # within one time step
+    assert times[0][0] == pytest.approx(5.0 / 15.0, abs=0.0051)  # within one time step
     assert times[1][0] == pytest.approx(12.0 / 15.0, abs=0.0051)
     assert times[0][1] > times[0][0] + 10.0 / 15.0
     fig = plot_time_history(event, sample=1, label="b10", path=tmp_path / "h.png")
@@ -254,13 +287,13 @@ def test_convergence(samples, tmp_path):
     path = tmp_path / "convergence.png"
     fig = plot_convergence(samples, path=path)
     assert _labels(fig)[0] == ("Number of samples", "Running mean DAF of displacement [-]")
-    ax = fig.axes[2]   # ss20, displacement
+    ax = fig.axes[2]  # ss20, displacement
     assert ax.get_xscale() == "log"
     (line,) = ax.lines
     x = samples.daf_displacement.sel(station=10.0).values[samples.bridge.values == "ss20"]
     np.testing.assert_allclose(line.get_ydata(), running_statistics(x)["mean"])
     assert f"n = {x.size}" in line.get_label() and line.get_label().startswith("x = 10 m")
-    assert len(fig.axes[0].lines) == 2   # cont3x40: both stations
+    assert len(fig.axes[0].lines) == 2  # cont3x40: both stations
     lo, hi = ax.get_ylim()
     assert hi - lo < 0.5  # scaled to the converged part, not to the huge first intervals
     assert "95 % Student-t confidence interval" in figure_caption(fig)
@@ -272,10 +305,13 @@ def test_convergence(samples, tmp_path):
 def test_solve_time(samples, tmp_path):
     path = tmp_path / "solve_time.png"
     slow = samples.copy(deep=True)
-    slow["solver_wall_time_s"][0] = 100.0   # a compile outlier
+    slow["solver_wall_time_s"][0] = 100.0  # a compile outlier
     fig = plot_solve_time(slow, path=path)
     ax = fig.axes[0]
-    assert (ax.get_xlabel(), ax.get_ylabel()) == ("Wall time per sample [s] (logarithmic)", "Number of samples")
+    assert (ax.get_xlabel(), ax.get_ylabel()) == (
+        "Wall time per sample [s] (logarithmic)",
+        "Number of samples",
+    )
     assert ax.get_xscale() == "log"
     heights = [p.get_height() for p in ax.patches if isinstance(p, Rectangle)]
     assert sum(heights) == 2 * samples.sizes["sample"]  # two filled histograms (solver, simulate)
@@ -290,8 +326,17 @@ def test_solve_time(samples, tmp_path):
 
 
 @pytest.mark.parametrize("n", [1, 2])
-@pytest.mark.parametrize("plot", [plot_daf_by_road_class, plot_daf_vs_speed, plot_daf_vs_weight,
-                                  plot_dynamic_increment, plot_convergence, plot_solve_time])
+@pytest.mark.parametrize(
+    "plot",
+    [
+        plot_daf_by_road_class,
+        plot_daf_vs_speed,
+        plot_daf_vs_weight,
+        plot_dynamic_increment,
+        plot_convergence,
+        plot_solve_time,
+    ],
+)
 def test_every_figure_of_a_one_or_two_sample_study(plot, n, tmp_path):
     """One bridge, one station, 1 or 2 samples: every figure is drawn; a panel whose
     statistic needs more samples says so (the convergence figure used to stop with

@@ -14,7 +14,7 @@ from bridgevbi.road.profile import build_road_profile
 from bridgevbi.study.roughness import class_psd, periodogram, realizations, road_extent
 
 SEED = 4242
-EXTENT = road_extent(0.0, 20.0, 20.0)          # (-50, 70) m
+EXTENT = road_extent(0.0, 20.0, 20.0)  # (-50, 70) m
 
 
 @pytest.fixture(scope="module")
@@ -38,11 +38,13 @@ def test_layout_and_seed_rule(surfaces):
     rng = np.random.default_rng(np.random.SeedSequence(SEED, spawn_key=(2, 1, 2, 4)))
     ref = build_road_profile({"roughness": "C"}, 2, *EXTENT, rng)
     assert ds["elevation"].dtype == np.float32
-    np.testing.assert_array_equal(ds["elevation"].sel(road_class="C", realization=4).values,
-                                  ref.elevation.astype(np.float32))
+    np.testing.assert_array_equal(
+        ds["elevation"].sel(road_class="C", realization=4).values, ref.elevation.astype(np.float32)
+    )
     fewer = realizations(SEED, 1, ["C"], 5, 2, *EXTENT)
-    np.testing.assert_array_equal(fewer["elevation"].sel(road_class="C").values,
-                                  ds["elevation"].sel(road_class="C").values[:5])
+    np.testing.assert_array_equal(
+        fewer["elevation"].sel(road_class="C").values, ds["elevation"].sel(road_class="C").values[:5]
+    )
     e = ds["elevation"].values
     assert not np.array_equal(e[0, 0, 0], e[0, 0, 1]) and not np.array_equal(e[0, 0, 0], e[0, 1, 0])
 
@@ -64,7 +66,7 @@ def test_spectrum_and_variance_follow_the_class():
         ratio = np.mean(g[sel] / class_psd("B", n[sel]))
         assert ratio == pytest.approx(1.0, abs=0.15), (lo, ratio)
     gd = ISO8608_CLASSES["B"]
-    expected = gd * 0.1 ** 2 * (1 / 0.01 - 1 / 10.0)
+    expected = gd * 0.1**2 * (1 / 0.01 - 1 / 10.0)
     assert np.var(e, axis=-1).mean() == pytest.approx(expected, rel=0.06)
 
 
@@ -76,9 +78,10 @@ def test_road_takes_the_stored_realization_exactly(surfaces):
     # the file's own points, from the last at or before the start to the first at or after the end
     i0, i1 = np.searchsorted(x, -31.23) - 1, np.searchsorted(x, 51.27)
     assert x[i0] <= -31.23 < x[i0 + 1] and x[i1 - 1] < 51.27 <= x[i1]
-    np.testing.assert_array_equal(road.x, x[i0:i1 + 1])
-    np.testing.assert_array_equal(road.elevation,
-                                  ds["elevation"].sel(road_class="C", realization=3).values[:, i0:i1 + 1])
+    np.testing.assert_array_equal(road.x, x[i0 : i1 + 1])
+    np.testing.assert_array_equal(
+        road.elevation, ds["elevation"].sel(road_class="C", realization=3).values[:, i0 : i1 + 1]
+    )
     # correlated lanes: lane 0 on both
     both = build_road_profile({**spec, "lanes_correlated": True}, 2, -31.23, 51.27, None)
     np.testing.assert_array_equal(both.elevation[1], road.elevation[0])
@@ -88,32 +91,63 @@ def test_engine_with_stored_roughness_equals_the_same_profile_given_as_measured(
     """A quarter car over the stored realization, and over the very same numbers given as
     a measured profile feature on a smooth road: identical responses."""
     ds, path = surfaces
-    base = {"bridge": {"spans": [20.0], "flexural_rigidity": 5e9, "mass_per_length": 1e4, "modes": 4,
-                       "damping_ratio": 0.02},
-            "vehicles": [{"model": "quarter_car", "speed": 15.0, "position": -20.0,
-                          "parameters": {"sprung_mass": 9000.0, "unsprung_mass": 1000.0,
-                                         "suspension_stiffness": 4.0e5, "suspension_damping": 1.0e4,
-                                         "tyre_stiffness": 3.0e6, "tyre_damping": 0.0}}],
-            "solver": {"time_step": 0.005}}
-    stored = bridgevbi.simulate({**base, "road": {"approach_length": 20.0, "roughness": {
-        "file": str(path), "class": "A", "realization": 5}}})
+    base = {
+        "bridge": {
+            "spans": [20.0],
+            "flexural_rigidity": 5e9,
+            "mass_per_length": 1e4,
+            "modes": 4,
+            "damping_ratio": 0.02,
+        },
+        "vehicles": [
+            {
+                "model": "quarter_car",
+                "speed": 15.0,
+                "position": -20.0,
+                "parameters": {
+                    "sprung_mass": 9000.0,
+                    "unsprung_mass": 1000.0,
+                    "suspension_stiffness": 4.0e5,
+                    "suspension_damping": 1.0e4,
+                    "tyre_stiffness": 3.0e6,
+                    "tyre_damping": 0.0,
+                },
+            }
+        ],
+        "solver": {"time_step": 0.005},
+    }
+    stored = bridgevbi.simulate(
+        {
+            **base,
+            "road": {
+                "approach_length": 20.0,
+                "roughness": {"file": str(path), "class": "A", "realization": 5},
+            },
+        }
+    )
     x = ds["x"].values
-    profile = {"kind": "profile", "x": x.tolist(),
-               "elevation": ds["elevation"].sel(road_class="A", realization=5, lane=0).values.tolist()}
+    profile = {
+        "kind": "profile",
+        "x": x.tolist(),
+        "elevation": ds["elevation"].sel(road_class="A", realization=5, lane=0).values.tolist(),
+    }
     measured = bridgevbi.simulate({**base, "road": {"approach_length": 20.0, "features": [profile]}})
     assert float(np.abs(stored.contact_force).max()) > 0
     np.testing.assert_allclose(stored.displacement.values, measured.displacement.values, rtol=0, atol=1e-15)
     np.testing.assert_allclose(stored.contact_force.values, measured.contact_force.values, rtol=1e-12)
 
 
-@pytest.mark.parametrize("change, key", [
-    ({"class": "B"}, "road.roughness.class"),
-    ({"realization": 6}, "road.roughness.realization"),
-    ({"realization": -1}, "road.roughness.realization"),
-    ({"realization": None}, "road.roughness.realization"),
-    ({"file": "nowhere.nc"}, "road.roughness.file"),
-    ({"seed": 3}, "road.roughness.seed"),
-])
+@pytest.mark.parametrize(
+    "change, key",
+    [
+        ({"class": "B"}, "road.roughness.class"),
+        ({"realization": 6}, "road.roughness.realization"),
+        ({"realization": -1}, "road.roughness.realization"),
+        ({"realization": None}, "road.roughness.realization"),
+        ({"file": "nowhere.nc"}, "road.roughness.file"),
+        ({"seed": 3}, "road.roughness.seed"),
+    ],
+)
 def test_bad_references_name_the_key(surfaces, change, key):
     _, path = surfaces
     spec = {"file": str(path), "class": "A", "realization": 0, **change}
@@ -132,7 +166,7 @@ def test_too_short_road_too_few_lanes_or_other_grid(surfaces):
     with pytest.raises(ScenarioError, match="lane") as err:
         build_road_profile({"roughness": ref}, 3, -10.0, 30.0, None)
     assert err.value.key == "road.roughness.file"
-    with pytest.raises(ScenarioError, match="0.05 m grid") as err:
+    with pytest.raises(ScenarioError, match=r"0\.05 m grid") as err:
         build_road_profile({"roughness": ref, "grid_spacing": 0.1}, 1, -10.0, 30.0, None)
     assert err.value.key == "road.grid_spacing"
 
@@ -141,7 +175,9 @@ def test_broken_file_names_the_key(tmp_path):
     bad = tmp_path / "bad.nc"
     write_netcdf_atomic(xr.Dataset({"height": ("x", np.zeros(3))}), bad)
     with pytest.raises(ScenarioError, match="realizations file") as err:
-        build_road_profile({"roughness": {"file": str(bad), "class": "A", "realization": 0}}, 1, 0.0, 1.0, None)
+        build_road_profile(
+            {"roughness": {"file": str(bad), "class": "A", "realization": 0}}, 1, 0.0, 1.0, None
+        )
     assert err.value.key == "road.roughness.file"
 
 
@@ -152,8 +188,14 @@ def test_relative_file_is_found_beside_the_scenario(surfaces, tmp_path):
 
     ds, path = surfaces
     shutil.copy(path, tmp_path / "roads.nc")
-    road = build_road_profile({"roughness": {"file": "roads.nc", "class": "A", "realization": 1}},
-                              1, -10.0, 30.0, None, base_dir=tmp_path)
+    road = build_road_profile(
+        {"roughness": {"file": "roads.nc", "class": "A", "realization": 1}},
+        1,
+        -10.0,
+        30.0,
+        None,
+        base_dir=tmp_path,
+    )
     i0 = int(np.searchsorted(ds["x"].values, -10.0 + 1e-9)) - 1
     assert road.elevation[0, 0] == ds["elevation"].sel(road_class="A", realization=1, lane=0).values[i0]
 
@@ -163,8 +205,13 @@ def test_descending_grid_is_refused(tmp_path):
     flipped = ds.isel(x=slice(None, None, -1))
     write_netcdf_atomic(flipped, tmp_path / "down.nc")
     with pytest.raises(ScenarioError, match="uniform ascending") as err:
-        build_road_profile({"roughness": {"file": str(tmp_path / "down.nc"), "class": "A", "realization": 0}},
-                           1, 1.0, 9.0, None)
+        build_road_profile(
+            {"roughness": {"file": str(tmp_path / "down.nc"), "class": "A", "realization": 0}},
+            1,
+            1.0,
+            9.0,
+            None,
+        )
     assert err.value.key == "road.roughness.file"
 
 
@@ -186,4 +233,4 @@ def test_periodogram_is_welch_and_keeps_the_variance():
     f_ref, g_ref = welch(e.reshape(-1, 2000), fs=1 / dx, window="hann", nperseg=200, detrend="constant")
     np.testing.assert_allclose(n, f_ref[1:100])
     np.testing.assert_allclose(g, g_ref.mean(axis=0)[1:100], rtol=1e-12)
-    assert n[0] == pytest.approx(1 / 10.0)   # resolution 1/(segment length)
+    assert n[0] == pytest.approx(1 / 10.0)  # resolution 1/(segment length)

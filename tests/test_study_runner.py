@@ -26,8 +26,14 @@ from bridgevbi.study import (
 
 SEED = 20240611
 N = 7
-QUARTER_CAR = {"sprung_mass": 9000.0, "unsprung_mass": 1000.0, "suspension_stiffness": 4.0e5,
-               "suspension_damping": 1.0e4, "tyre_stiffness": 3.0e6, "tyre_damping": 0.0}
+QUARTER_CAR = {
+    "sprung_mass": 9000.0,
+    "unsprung_mass": 1000.0,
+    "suspension_stiffness": 4.0e5,
+    "suspension_damping": 1.0e4,
+    "tyre_stiffness": 3.0e6,
+    "tyre_damping": 0.0,
+}
 #: Wall-clock figures differ from run to run; everything else must be bit-identical.
 TIMING = ["simulate_wall_time_s", "solver_wall_time_s"]
 #: Added by the runner, not by the event summary.
@@ -36,16 +42,25 @@ RUNNER_ONLY = ["n_input_warnings"]
 
 def scenario(speed, model="quarter_car"):
     params = QUARTER_CAR if model == "quarter_car" else {"load": 9.81e4}
-    return {"bridge": {"spans": [20.0], "flexural_rigidity": 5e9, "mass_per_length": 1e4,
-                       "modes": 4, "damping_ratio": 0.02},
-            "vehicles": [{"model": model, "parameters": params, "speed": speed, "position": -10.0}],
-            "road": {"approach_length": 10.0, "roughness": "B"},
-            "solver": {"time_step": 0.01}}
+    return {
+        "bridge": {
+            "spans": [20.0],
+            "flexural_rigidity": 5e9,
+            "mass_per_length": 1e4,
+            "modes": 4,
+            "damping_ratio": 0.02,
+        },
+        "vehicles": [{"model": model, "parameters": params, "speed": speed, "position": -10.0}],
+        "road": {"approach_length": 10.0, "roughness": "B"},
+        "solver": {"time_step": 0.01},
+    }
 
 
 SCENARIOS = [scenario(15.0 + (i % 3), "quarter_car" if i % 4 else "moving_force") for i in range(N)]
-METADATA = [{"event_type": "single", "road_class": "B", "speed_band": f"{15 + i % 3}", "bridge_id": "ss20"}
-            for i in range(N)]
+METADATA = [
+    {"event_type": "single", "road_class": "B", "speed_band": f"{15 + i % 3}", "bridge_id": "ss20"}
+    for i in range(N)
+]
 
 
 def run(path, **kw):
@@ -95,8 +110,9 @@ def test_seeds_are_the_spawned_children():
     for a, b in zip(mine, spawned):
         np.testing.assert_array_equal(a.generate_state(4), b.generate_state(4))
     parent = np.random.SeedSequence(SEED).spawn(2)[1]
-    np.testing.assert_array_equal(sample_seeds(parent, 3)[2].generate_state(4),
-                                  parent.spawn(3)[2].generate_state(4))
+    np.testing.assert_array_equal(
+        sample_seeds(parent, 3)[2].generate_state(4), parent.spawn(3)[2].generate_state(4)
+    )
 
 
 def test_samples_are_the_events_summaries(reference):
@@ -116,7 +132,7 @@ def test_samples_are_the_events_summaries(reference):
     assert 0.0 <= ds.attrs["outside_simulate_share"] < 1.0 and ds.attrs["throughput_samples_per_s"] > 0
     # the breakdown accounts for all of the core time outside simulate(); dask and I/O are
     # part of it (the summaries are not)
-    from bridgevbi.study.runner import OVERHEAD_PARTS
+    from bridgevbi.study.timing import OVERHEAD_PARTS
 
     a = ds.attrs
     parts = {k: a[f"overhead_{k}_core_s"] for k in OVERHEAD_PARTS}
@@ -209,15 +225,15 @@ def test_chunk_edited_or_rewritten_in_place_is_redone(tmp_path, monkeypatch):
     assert all(len(c["sha256"]) == 64 for c in manifest["chunks"])
     path = out / "chunk_00001.nc"
     ds = xr.load_dataset(path)
-    ds["daf_displacement"].values[0, 0] += 0.5          # one float edited in place
+    ds["daf_displacement"].values[0, 0] += 0.5  # one float edited in place
     write_netcdf_atomic(ds, path)
     counter = Counter(monkeypatch)
     again = run(out)
-    assert counter.calls == 3                             # chunk 1 (samples 3-5) only
+    assert counter.calls == 3  # chunk 1 (samples 3-5) only
     np.testing.assert_array_equal(again.daf_displacement.values, first.daf_displacement.values)
     counter.calls = 0
     run(out)
-    assert counter.calls == 0                             # and now it is trusted again
+    assert counter.calls == 0  # and now it is trusted again
 
 
 def test_interruption_leaves_no_partial_chunk(reference, tmp_path, monkeypatch):
@@ -228,7 +244,7 @@ def test_interruption_leaves_no_partial_chunk(reference, tmp_path, monkeypatch):
         run(out)
     assert sorted(p.name for p in out.glob("chunk_*")) == ["chunk_00000.nc"]
     assert leftovers(out) == []
-    with pytest.raises(FileNotFoundError, match="chunk_00001.nc"):
+    with pytest.raises(FileNotFoundError, match=r"chunk_00001\.nc"):
         combine_chunks(out)
     counter.fail_at = None
     counter.calls = 0
@@ -241,7 +257,7 @@ def test_failing_sample_is_named_and_not_written(tmp_path):
     bad = list(SCENARIOS)
     bad[4] = {**bad[4], "vehicles": [{**bad[4]["vehicles"][0], "speed": -3.0}]}
     out = tmp_path / "chunks"
-    with pytest.raises(SampleError, match="sample 4: ScenarioError: vehicles\\[0\\].speed"):
+    with pytest.raises(SampleError, match=r"sample 4: ScenarioError: vehicles\[0\]\.speed"):
         run_samples(bad, out, chunk_size=3, seed=SEED)
     assert sorted(p.name for p in out.glob("chunk_*")) == ["chunk_00000.nc"] and leftovers(out) == []
 
@@ -278,19 +294,58 @@ def external_scheduler(tmp_path):
     sched_file = tmp_path / "scheduler.json"
     procs = []
     try:
-        procs.append(subprocess.Popen(
-            [sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1", "--port", "0",
-             "--no-dashboard", "--scheduler-file", str(sched_file), "--idle-timeout", "300"],
-            env=env, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        procs.append(
+            subprocess.Popen(
+                [
+                    sys.executable,
+                    "-m",
+                    "distributed.cli.dask_scheduler",
+                    "--host",
+                    "127.0.0.1",
+                    "--port",
+                    "0",
+                    "--no-dashboard",
+                    "--scheduler-file",
+                    str(sched_file),
+                    "--idle-timeout",
+                    "300",
+                ],
+                env=env,
+                cwd=tmp_path,
+                stdout=subprocess.DEVNULL,
+                stderr=subprocess.DEVNULL,
+            )
+        )
         deadline = time.monotonic() + 60
         while not sched_file.is_file() and time.monotonic() < deadline:
             time.sleep(0.1)
         assert sched_file.is_file(), "the dask scheduler did not start"
-        procs.append(subprocess.Popen(
-            [sys.executable, "-m", "distributed.cli.dask_worker", "--scheduler-file", str(sched_file),
-             "--nthreads", "1", "--nworkers", "1", "--host", "127.0.0.1", "--no-dashboard",
-             "--local-directory", str(tmp_path / "worker"), "--death-timeout", "60"],
-            env=env, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        procs.append(
+            subprocess.Popen(
+                [
+                    sys.executable,
+                    "-m",
+                    "distributed.cli.dask_worker",
+                    "--scheduler-file",
+                    str(sched_file),
+                    "--nthreads",
+                    "1",
+                    "--nworkers",
+                    "1",
+                    "--host",
+                    "127.0.0.1",
+                    "--no-dashboard",
+                    "--local-directory",
+                    str(tmp_path / "worker"),
+                    "--death-timeout",
+                    "60",
+                ],
+                env=env,
+                cwd=tmp_path,
+                stdout=subprocess.DEVNULL,
+                stderr=subprocess.DEVNULL,
+            )
+        )
         from distributed import Client
 
         address = json.loads(sched_file.read_text())["address"]
@@ -326,8 +381,11 @@ def _worker_environment():
     from threadpoolctl import threadpool_info
 
     keys = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "MALLOC_TRIM_THRESHOLD_")
-    return {**{k: _os.environ.get(k) for k in keys}, "numpy_loaded": "numpy" in _sys.modules,
-            "blas_threads": sorted({int(i["num_threads"]) for i in threadpool_info()})}
+    return {
+        **{k: _os.environ.get(k) for k in keys},
+        "numpy_loaded": "numpy" in _sys.modules,
+        "blas_threads": sorted({int(i["num_threads"]) for i in threadpool_info()}),
+    }
 
 
 def test_local_cluster_workers_are_pinned_to_one_thread(monkeypatch):
@@ -336,10 +394,10 @@ def test_local_cluster_workers_are_pinned_to_one_thread(monkeypatch):
     a forkserver started earlier could contradict) and have dask's MALLOC_TRIM_THRESHOLD_
     removed, whatever the parent's environment says; the parent's environment is left as
     it was."""
-    from bridgevbi.study.runner import _connect
+    from bridgevbi.study.cluster import connect
 
     monkeypatch.setenv("OMP_NUM_THREADS", "7")
-    client, cluster = _connect(None, 2)
+    client, cluster = connect(None, 2)
     try:
         envs = client.run(_worker_environment)
         threads = {w["nthreads"] for w in client.scheduler_info()["workers"].values()}
@@ -360,19 +418,26 @@ def test_code_digest_follows_the_package_source_only(tmp_path, monkeypatch):
     editor backup) does not."""
     import shutil
 
-    from bridgevbi.study import runner
+    from bridgevbi.study import provenance
 
     pkg = tmp_path / "bridgevbi"
-    shutil.copytree(Path(runner.__file__).resolve().parents[1], pkg,
-                    ignore=shutil.ignore_patterns("__pycache__"))
-    monkeypatch.setattr(runner, "__file__", str(pkg / "study" / "runner.py"))
-    before = runner.code_digest()
+    shutil.copytree(
+        Path(provenance.__file__).resolve().parents[1], pkg, ignore=shutil.ignore_patterns("__pycache__")
+    )
+    monkeypatch.setattr(provenance, "__file__", str(pkg / "study" / "provenance.py"))
+    before = provenance.code_digest()
     (pkg / "study" / "notes.txt").write_text("not source")
     (pkg / "road.py.orig").write_text("backup")
-    assert runner.code_digest() == before
+    assert provenance.code_digest() == before
     with open(pkg / "road.py", "a") as fh:
         fh.write("\n# a change\n")
-    assert runner.code_digest() != before
+    changed = provenance.code_digest()
+    assert changed != before
+    # the paths enter relative to the package: a moved copy has the same digest
+    moved = tmp_path / "elsewhere" / "bridgevbi"
+    shutil.copytree(pkg, moved)
+    monkeypatch.setattr(provenance, "__file__", str(moved / "study" / "provenance.py"))
+    assert provenance.code_digest() == changed
 
 
 def test_costlier_chunks_are_estimated_costlier():
@@ -382,8 +447,11 @@ def test_costlier_chunks_are_estimated_costlier():
     from bridgevbi.study.runner import _chunk_cost
 
     single = scenario(15.0)
-    platoon = {**scenario(15.0), "bridge": {**single["bridge"], "spans": [40.0, 40.0, 40.0], "modes": 20},
-               "vehicles": [{"model": "M1", "speed": 15.0, "position": -10.0 - 12.0 * k} for k in range(20)]}
+    platoon = {
+        **scenario(15.0),
+        "bridge": {**single["bridge"], "spans": [40.0, 40.0, 40.0], "modes": 20},
+        "vehicles": [{"model": "M1", "speed": 15.0, "position": -10.0 - 12.0 * k} for k in range(20)],
+    }
     assert _chunk_cost([platoon]) > 10 * _chunk_cost([single])
     assert _chunk_cost([{"vehicles": "nonsense"}]) > 0
 
@@ -393,21 +461,44 @@ def test_overhead_parts_count_each_second_once():
     encoding each), 0.2 s of writing between them in-process; combine 0.05 s.  Every
     core-second lands in exactly one part and nothing is left over.  With two dask
     workers the collecting process's writes overlap the chunks and cost no slot time."""
-    from bridgevbi.study.runner import _overhead_parts
+    from bridgevbi.study.timing import WorkerTotals
+    from bridgevbi.study.timing import overhead_parts as _overhead_parts
 
-    timing = {"simulate_s": 1.8, "worker_s": 2.0, "import_s": 0.0, "encode_s": 0.1, "write_s": 0.2}
+    timing = WorkerTotals(simulate_s=1.8, worker_s=2.0, import_s=0.0, encode_s=0.1, write_s=0.2)
     spans = [("h:1", 0.1, 1.1), ("h:1", 1.3, 2.3)]
-    p = _overhead_parts(1, 2.35, timing, spans, ready=0.1, setup_s=0.1, cluster_s=0.0, stop_s=0.0,
-                        combine_s=0.05, tail_s=0.0, in_process=True)
+    p = _overhead_parts(
+        1,
+        2.35,
+        timing,
+        spans,
+        ready=0.1,
+        setup_s=0.1,
+        cluster_s=0.0,
+        stop_s=0.0,
+        combine_s=0.05,
+        tail_s=0.0,
+        in_process=True,
+    )
     assert p["writes"] == pytest.approx(0.2) and p["dispatch"] == pytest.approx(0.0, abs=1e-12)
     assert p["setup"] == pytest.approx(0.1) and p["combine"] == pytest.approx(0.05)
     assert p["encoding"] == pytest.approx(0.1) and p["summaries"] == pytest.approx(0.1)
     assert p["other"] == pytest.approx(0.0, abs=1e-12)
     # two workers, one chunk each, cluster up in 0.5 s, the second worker done 0.3 s early
-    timing = {"simulate_s": 1.8, "worker_s": 1.7 + 0.2, "import_s": 0.0, "encode_s": 0.1, "write_s": 0.2}
+    timing = WorkerTotals(simulate_s=1.8, worker_s=1.7 + 0.2, import_s=0.0, encode_s=0.1, write_s=0.2)
     spans = [("h:1", 0.6, 1.6), ("h:2", 0.6, 1.3)]
-    p = _overhead_parts(2, 1.7, timing, spans, ready=0.6, setup_s=0.1, cluster_s=0.5, stop_s=0.0,
-                        combine_s=0.0, tail_s=0.3, in_process=False)
+    p = _overhead_parts(
+        2,
+        1.7,
+        timing,
+        spans,
+        ready=0.6,
+        setup_s=0.1,
+        cluster_s=0.5,
+        stop_s=0.0,
+        combine_s=0.0,
+        tail_s=0.3,
+        in_process=False,
+    )
     assert p["writes"] == 0.0 and p["cluster"] == pytest.approx(1.0) and p["imbalance"] == pytest.approx(0.3)
     assert sum(p.values()) == pytest.approx(2 * 1.7 - 1.8)
 
@@ -424,3 +515,45 @@ def test_input_warnings_of_the_samples_are_counted_and_logged(tmp_path):
     assert list(ds.n_input_warnings.values) == [0, 1, 0]
     text = "\n".join(lines)
     assert "input warnings in 1 sample(s)" in text and "first 1: vehicles: never on the deck" in text, text
+
+
+UNGUARDED = """from bridgevbi.study import run_samples
+sc = {"bridge": {"spans": [10.0], "flexural_rigidity": 5e9, "mass_per_length": 1e4, "modes": 2},
+      "vehicles": [{"model": "moving_force", "parameters": {"load": 1e5}, "speed": 20.0, "position": -5.0}],
+      "road": {"approach_length": 5.0, "roughness": "A"}, "solver": {"time_step": 0.01}}
+run_samples([sc, sc], "chunks", n_workers=2, chunk_size=1)
+"""
+
+
+def test_unguarded_script_is_refused_in_one_line(tmp_path):
+    """A plain script calling run_samples with two workers and no ``if __name__ ==
+    "__main__":`` stops before any worker starts, with one SampleError that says what to
+    do, instead of every worker running the study again behind a dask traceback."""
+    script = tmp_path / "study.py"
+    script.write_text(UNGUARDED)
+    proc = subprocess.run(
+        [sys.executable, str(script)], cwd=tmp_path, capture_output=True, text=True, timeout=120
+    )
+    assert proc.returncode != 0
+    expected = (
+        "SampleError: run_samples with n_workers > 1 was called from the top level of the script (line 5)"
+    )
+    assert expected in proc.stderr, proc.stderr[-2000:]
+    assert 'put the call under `if __name__ == "__main__":`' in proc.stderr
+    assert "Nanny" not in proc.stderr and not (tmp_path / "chunks").exists()
+
+
+def test_main_guard_detection():
+    """What counts as guarded: the call's top-level statement inside ``if __name__ ==
+    "__main__":`` (either operand order, also nested in a try), not beside it."""
+    import ast
+
+    from bridgevbi.study.cluster import _guarded
+
+    source = (
+        'import x\nif __name__ == "__main__":\n    x.run()\nx.run()\n'
+        'try:\n    if "__main__" == __name__:\n        x.run()\nexcept E:\n    pass\n'
+        'if __name__ == "other":\n    x.run()\n'
+    )
+    body = ast.parse(source).body
+    assert [_guarded(body, line) for line in (3, 4, 7, 11)] == [True, False, True, False]

@@ -10,16 +10,29 @@ from bridgevbi.study import select_time_history, summarize_event
 from bridgevbi.study.summary import SUMMARY_VARIABLES
 
 G = 9.81
-QUARTER_CAR = {"sprung_mass": 9000.0, "unsprung_mass": 1000.0, "suspension_stiffness": 4.0e5,
-               "suspension_damping": 1.0e4, "tyre_stiffness": 3.0e6, "tyre_damping": 0.0}
+QUARTER_CAR = {
+    "sprung_mass": 9000.0,
+    "unsprung_mass": 1000.0,
+    "suspension_stiffness": 4.0e5,
+    "suspension_damping": 1.0e4,
+    "tyre_stiffness": 3.0e6,
+    "tyre_damping": 0.0,
+}
 
 
 def scenario(vehicles, spans=(20.0,), roughness="B"):
-    return {"bridge": {"spans": list(spans), "flexural_rigidity": 5e9, "mass_per_length": 1e4,
-                       "modes": 4, "damping_ratio": 0.02},
-            "vehicles": vehicles,
-            "road": {"approach_length": 10.0, "roughness": roughness},
-            "solver": {"time_step": 0.01}}
+    return {
+        "bridge": {
+            "spans": list(spans),
+            "flexural_rigidity": 5e9,
+            "mass_per_length": 1e4,
+            "modes": 4,
+            "damping_ratio": 0.02,
+        },
+        "vehicles": vehicles,
+        "road": {"approach_length": 10.0, "roughness": roughness},
+        "solver": {"time_step": 0.01},
+    }
 
 
 @pytest.fixture(scope="module")
@@ -66,8 +79,15 @@ def test_units_and_descriptions(event):
 
 
 def test_metadata_become_scalar_variables(event):
-    md = {"event_type": "single", "road_class": "B", "seed": 12, "speed_band": "15-20",
-          "bridge_id": "ss20", "busy": False, "mean_speed": 18.5}
+    md = {
+        "event_type": "single",
+        "road_class": "B",
+        "seed": 12,
+        "speed_band": "15-20",
+        "bridge_id": "ss20",
+        "busy": False,
+        "mean_speed": 18.5,
+    }
     s = summarize_event(event, md)
     assert s.event_type.item() == "single" and s.seed.item() == 12 and s.busy.item() is False
     assert s.seed.dims == () and s.seed.dtype == np.int64
@@ -107,8 +127,11 @@ def test_deck_extent_given_or_unknown(event):
 
 
 def test_two_spans_give_one_value_per_station():
-    sc = scenario([{"model": "moving_force", "parameters": {"load": 1.0e5}, "speed": 20.0,
-                    "position": -10.0}], spans=(20.0, 20.0), roughness="none")
+    sc = scenario(
+        [{"model": "moving_force", "parameters": {"load": 1.0e5}, "speed": 20.0, "position": -10.0}],
+        spans=(20.0, 20.0),
+        roughness="none",
+    )
     ev = bridgevbi.simulate(sc)
     s = summarize_event(ev)
     np.testing.assert_array_equal(s.station.values, [10.0, 30.0])

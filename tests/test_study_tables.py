@@ -53,21 +53,27 @@ def synthetic_samples(n=600, seed=1) -> xr.Dataset:
     dm[~on] = np.nan
     static = np.where(on, rng.uniform(1e-3, 2e-3, (n, 3)) * np.array([1.0, 3.0, 1.0]), np.nan)
     return xr.Dataset(
-        {"daf_displacement": (("sample", "station"), dd),
-         "daf_bending_moment": (("sample", "station"), dm),
-         "peak_static_displacement": (("sample", "station"), static),
-         "peak_static_bending_moment": (("sample", "station"), 1e6 * static),
-         # the peaks consistent with the DAFs, as summarize_event gives them
-         "peak_displacement": (("sample", "station"), dd * static),
-         "peak_bending_moment": (("sample", "station"), dm * 1e6 * static),
-         "total_weight": ("sample", rng.uniform(1e5, 6e5, n), {"units": "N"}),
-         "mean_speed": ("sample", speed / 3.6 + rng.normal(0, 0.2, n), {"units": "m s-1"}),
-         "speed_kmh": ("sample", speed),
-         "bridge": ("sample", bridge), "road_class": ("sample", road), "event_type": ("sample", event),
-         "seed": ("sample", np.arange(n)), "n_vehicles": ("sample", np.where(event == "single", 1, 2)),
-         "solver_wall_time_s": ("sample", rng.gamma(4.0, 0.01, n), {"units": "s"}),
-         "simulate_wall_time_s": ("sample", rng.gamma(4.0, 0.012, n), {"units": "s"})},
-        coords={"sample": np.arange(n), "station": [10.0, 20.0, 60.0]})
+        {
+            "daf_displacement": (("sample", "station"), dd),
+            "daf_bending_moment": (("sample", "station"), dm),
+            "peak_static_displacement": (("sample", "station"), static),
+            "peak_static_bending_moment": (("sample", "station"), 1e6 * static),
+            # the peaks consistent with the DAFs, as summarize_event gives them
+            "peak_displacement": (("sample", "station"), dd * static),
+            "peak_bending_moment": (("sample", "station"), dm * 1e6 * static),
+            "total_weight": ("sample", rng.uniform(1e5, 6e5, n), {"units": "N"}),
+            "mean_speed": ("sample", speed / 3.6 + rng.normal(0, 0.2, n), {"units": "m s-1"}),
+            "speed_kmh": ("sample", speed),
+            "bridge": ("sample", bridge),
+            "road_class": ("sample", road),
+            "event_type": ("sample", event),
+            "seed": ("sample", np.arange(n)),
+            "n_vehicles": ("sample", np.where(event == "single", 1, 2)),
+            "solver_wall_time_s": ("sample", rng.gamma(4.0, 0.01, n), {"units": "s"}),
+            "simulate_wall_time_s": ("sample", rng.gamma(4.0, 0.012, n), {"units": "s"}),
+        },
+        coords={"sample": np.arange(n), "station": [10.0, 20.0, 60.0]},
+    )
 
 
 @pytest.fixture(scope="module")
@@ -106,11 +112,22 @@ def _order_statistic_interval(x, q, c):
 
 def test_group_statistics_equal_numpy_and_scipy(samples, summary):
     x = _values(samples, "ss20", 10.0, road_class="B")
-    row = summary[(summary.bridge == "ss20") & (summary.station == 10.0) & (summary.response == "displacement")
-                  & (summary.road_class == "B") & (summary.speed_band == "all") & (summary.event_type == "all")
-                  & (summary.traffic == "all") if "traffic" in summary else
-                  (summary.bridge == "ss20") & (summary.station == 10.0) & (summary.response == "displacement")
-                  & (summary.road_class == "B") & (summary.speed_band == "all") & (summary.event_type == "all")]
+    row = summary[
+        (summary.bridge == "ss20")
+        & (summary.station == 10.0)
+        & (summary.response == "displacement")
+        & (summary.road_class == "B")
+        & (summary.speed_band == "all")
+        & (summary.event_type == "all")
+        & (summary.traffic == "all")
+        if "traffic" in summary
+        else (summary.bridge == "ss20")
+        & (summary.station == 10.0)
+        & (summary.response == "displacement")
+        & (summary.road_class == "B")
+        & (summary.speed_band == "all")
+        & (summary.event_type == "all")
+    ]
     assert len(row) == 1
     r = row.iloc[0]
     n = x.size
@@ -122,7 +139,9 @@ def test_group_statistics_equal_numpy_and_scipy(samples, summary):
     lo, hi = stats.t.interval(0.95, n - 1, loc=np.mean(x), scale=stats.sem(x))
     assert (r.mean_ci_low, r.mean_ci_high) == pytest.approx((lo, hi), rel=1e-12)
     assert r.characteristic == pytest.approx(np.quantile(x, 0.95), rel=1e-12)
-    assert r.characteristic_normal == pytest.approx(np.mean(x) + 1.6448536269514722 * np.std(x, ddof=1), rel=1e-12)
+    assert r.characteristic_normal == pytest.approx(
+        np.mean(x) + 1.6448536269514722 * np.std(x, ddof=1), rel=1e-12
+    )
     # the order-statistic interval: sample values, as scipy.stats.quantile_test chooses them
     assert (r.characteristic_ci_low, r.characteristic_ci_high) == _order_statistic_interval(x, 0.95, 0.95)
     for n_small in (2, 20, 59, 71, 72, 73, 150):
@@ -137,12 +156,17 @@ def test_no_interval_for_small_groups(samples, summary):
     n >= 2, e.g. [-2.0, 4.8] for skewed groups of 2); from 20 they do."""
     small = summary[(summary.n >= 2) & (summary.n < 20)]
     assert len(small) > 20
-    assert small[["mean_ci_low", "mean_ci_high", "characteristic_ci_low", "characteristic_ci_high"]].isna().all().all()
+    assert (
+        small[["mean_ci_low", "mean_ci_high", "characteristic_ci_low", "characteristic_ci_high"]]
+        .isna()
+        .all()
+        .all()
+    )
     large = summary[summary.n >= 20]
     assert large[["mean_ci_low", "mean_ci_high", "characteristic_ci_low"]].notna().all().all()
     # upper bound of the 95 % quantile at 95 % confidence: from n = 72 (0.95^72 < 0.025 < 0.95^71)
     assert order_statistic_min_samples(0.95, 0.95) == (2, 72)
-    assert 0.95 ** 72 <= 0.025 < 0.95 ** 71
+    assert 0.95**72 <= 0.025 < 0.95**71
     assert large.loc[large.n < 72, "characteristic_ci_high"].isna().all()
     assert large.loc[large.n >= 72, "characteristic_ci_high"].notna().all()
     heavy_small = summary[summary.n_heavy < 20]
@@ -160,9 +184,13 @@ def test_quantile_interval_covers_the_true_quantile():
     rng = np.random.default_rng(np.random.SeedSequence(8608))
     groups, size = 400, 100
     daf = rng.normal(1.1, 0.05, groups * size)
-    ds = xr.Dataset({"daf_displacement": (("sample", "station"), daf[:, None]),
-                     "replicate": ("sample", np.repeat(np.arange(groups), size))},
-                    coords={"station": [5.0]})
+    ds = xr.Dataset(
+        {
+            "daf_displacement": (("sample", "station"), daf[:, None]),
+            "replicate": ("sample", np.repeat(np.arange(groups), size)),
+        },
+        coords={"station": [5.0]},
+    )
     df = daf_summary(ds, by=("replicate", "response"), margins=False)
     assert len(df) == groups
     true_q = 1.1 + 0.05 * stats.norm.ppf(0.95)
@@ -185,13 +213,17 @@ def test_heavy_events_and_dynamic_increment():
     n = 200
     static = rng.uniform(0.5e-3, 4e-3, (n, 1))
     daf = 1.0 + 0.2e-3 / static
-    ds = xr.Dataset({"daf_displacement": (("sample", "station"), daf),
-                     "peak_static_displacement": (("sample", "station"), static),
-                     "peak_displacement": (("sample", "station"), daf * static),
-                     "daf_bending_moment": (("sample", "station"), daf),
-                     "peak_static_bending_moment": (("sample", "station"), 1e6 * static),
-                     "peak_bending_moment": (("sample", "station"), 1e6 * daf * static)},
-                    coords={"station": [20.0]})
+    ds = xr.Dataset(
+        {
+            "daf_displacement": (("sample", "station"), daf),
+            "peak_static_displacement": (("sample", "station"), static),
+            "peak_displacement": (("sample", "station"), daf * static),
+            "daf_bending_moment": (("sample", "station"), daf),
+            "peak_static_bending_moment": (("sample", "station"), 1e6 * static),
+            "peak_bending_moment": (("sample", "station"), 1e6 * daf * static),
+        },
+        coords={"station": [20.0]},
+    )
     df = daf_summary(ds, margins=False)
     heavy = static[:, 0] >= np.quantile(static[:, 0], 0.9)
     assert heavy.sum() == 20
@@ -199,12 +231,14 @@ def test_heavy_events_and_dynamic_increment():
         r = df[df.response == response].iloc[0]
         assert r.n_heavy == 20 and r.unit == unit
         assert r.heavy_mean == pytest.approx(np.mean(daf[heavy, 0]), rel=1e-12)
-        assert r.heavy_mean < r["mean"] - 0.05          # the ratio is inflated by small static effects
-        assert r.dynamic_increment_mean == pytest.approx(0.2, rel=1e-9)   # 0.2 mm, 0.2 kN m (= 1e6 x 0.2e-3 N m)
+        assert r.heavy_mean < r["mean"] - 0.05  # the ratio is inflated by small static effects
+        assert r.dynamic_increment_mean == pytest.approx(
+            0.2, rel=1e-9
+        )  # 0.2 mm, 0.2 kN m (= 1e6 x 0.2e-3 N m)
         assert r.heavy_dynamic_increment_mean == pytest.approx(0.2, rel=1e-9)
         assert r.static_mean == pytest.approx(scale * np.mean(static), rel=1e-12)
         assert r.heavy_static_threshold == pytest.approx(scale * np.quantile(static, 0.9), rel=1e-12)
-        assert r.heavy_mean_ci_low < r.heavy_mean < r.heavy_mean_ci_high      # n_heavy = 20: an interval
+        assert r.heavy_mean_ci_low < r.heavy_mean < r.heavy_mean_ci_high  # n_heavy = 20: an interval
     top5 = daf_summary(ds, margins=False, heavy_event_quantile=0.95)
     assert (top5.n_heavy == 10).all()
     with pytest.raises(ScenarioError, match="heavy_event_quantile"):
@@ -212,15 +246,21 @@ def test_heavy_events_and_dynamic_increment():
 
 
 def test_margins_pool_the_non_structural_keys(samples, summary):
-    top = summary[(summary.road_class == "all") & (summary.speed_band == "all") & (summary.event_type == "all")]
+    top = summary[
+        (summary.road_class == "all") & (summary.speed_band == "all") & (summary.event_type == "all")
+    ]
     # one headline row per bridge, station and response: 1 + 2 stations, 2 responses
     assert len(top) == 6
     r = top[(top.bridge == "cont3x40") & (top.station == 20.0) & (top.response == "bending_moment")].iloc[0]
     x = _values(samples, "cont3x40", 20.0, "daf_bending_moment")
     assert r.n == x.size
     assert r.characteristic == pytest.approx(np.quantile(x, 0.95), rel=1e-12)
-    by_class = summary[(summary.bridge == "ss20") & (summary.response == "displacement")
-                       & (summary.speed_band == "all") & (summary.event_type == "all")]
+    by_class = summary[
+        (summary.bridge == "ss20")
+        & (summary.response == "displacement")
+        & (summary.speed_band == "all")
+        & (summary.event_type == "all")
+    ]
     assert list(by_class.road_class) == ["A", "B", "C", "all"]
     np.testing.assert_allclose(by_class["mean"].iloc[:3], [1.05, 1.15, 1.25], atol=0.012)
     # displacement before bending moment, and speeds in speed order
@@ -234,9 +274,13 @@ def test_mean_interval_covers_the_true_mean():
     rng = np.random.default_rng(11)
     groups, size = 200, 30
     daf = rng.normal(1.1, 0.05, groups * size)
-    ds = xr.Dataset({"daf_displacement": (("sample", "station"), daf[:, None]),
-                     "replicate": ("sample", np.repeat(np.arange(groups), size))},
-                    coords={"station": [5.0]})
+    ds = xr.Dataset(
+        {
+            "daf_displacement": (("sample", "station"), daf[:, None]),
+            "replicate": ("sample", np.repeat(np.arange(groups), size)),
+        },
+        coords={"station": [5.0]},
+    )
     df = daf_summary(ds, by=("replicate", "response"), margins=False)
     assert len(df) == groups and (df.n == size).all()
     covered = ((df.mean_ci_low <= 1.1) & (1.1 <= df.mean_ci_high)).sum()
@@ -250,10 +294,14 @@ def test_mean_interval_covers_the_true_mean():
 def test_missing_keys_and_responses_are_skipped():
     rng = np.random.default_rng(0)
     n = 40
-    ds = xr.Dataset({"daf_displacement": (("sample", "station"), rng.normal(1.1, 0.05, (n, 1))),
-                     "mean_speed": ("sample", rng.uniform(10.0, 30.0, n)),
-                     "road_class": ("sample", np.array(["A", "B"] * (n // 2)))},
-                    coords={"station": [7.5]})
+    ds = xr.Dataset(
+        {
+            "daf_displacement": (("sample", "station"), rng.normal(1.1, 0.05, (n, 1))),
+            "mean_speed": ("sample", rng.uniform(10.0, 30.0, n)),
+            "road_class": ("sample", np.array(["A", "B"] * (n // 2))),
+        },
+        coords={"station": [7.5]},
+    )
     ds["mean_speed"][0] = np.nan
     df = daf_summary(ds, speed_bands=(0, 50, 80, math.inf), margins=False)
     assert df.attrs["skipped_keys"] == ["bridge", "traffic", "event_type"]
@@ -262,21 +310,32 @@ def test_missing_keys_and_responses_are_skipped():
     # speeds from mean_speed [m/s] x 3.6; lower band edge included; NaN speed -> "unknown"
     f = daf_frame(ds, speed_bands=(0, 50, 80, math.inf))
     kmh = 3.6 * ds.mean_speed.values
-    expect = np.where(np.isnan(kmh), "unknown", np.where(kmh < 50, "0-50", np.where(kmh < 80, "50-80", ">=80")))
+    expect = np.where(
+        np.isnan(kmh), "unknown", np.where(kmh < 50, "0-50", np.where(kmh < 80, "50-80", ">=80"))
+    )
     np.testing.assert_array_equal(f.speed_band.to_numpy(str), expect)
     assert df.n.sum() == n
     assert speed_band_labels([0, 30, 50, math.inf]) == ["0-30", "30-50", ">=50"]
-    assert daf_frame(ds.assign(speed_kmh=("sample", np.full(n, 50.0))), (0, 50, 70)).speed_band.eq("50-70").all()
+    assert (
+        daf_frame(ds.assign(speed_kmh=("sample", np.full(n, 50.0))), (0, 50, 70)).speed_band.eq("50-70").all()
+    )
 
 
 # --------------------------------------------------------------------------- multiple presence
 
 #: 002 Table 2: speed [km/h]: (single disp, single moment, two-vehicle disp, two-vehicle
 #: moment, % reduction as printed).
-TABLE_2 = {20: (1.09, 1.08, 1.03, 1.00, 6), 30: (1.14, 1.11, 1.08, 1.1, 5.3), 40: (1.42, 1.25, 1.25, 1.16, 12),
-           50: (1.53, 1.48, 1.29, 1.28, 15.6), 60: (1.15, 1.12, 1.14, 1.12, 0.9),
-           70: (1.13, 1.08, 1.06, 1.06, 6.2), 80: (1.06, 1.02, 1.05, 1.05, 0.95),
-           90: (1.15, 1.10, 1.17, 1.15, -1.8), 100: (1.17, 1.14, 1.19, 1.17, -1.7)}
+TABLE_2 = {
+    20: (1.09, 1.08, 1.03, 1.00, 6),
+    30: (1.14, 1.11, 1.08, 1.1, 5.3),
+    40: (1.42, 1.25, 1.25, 1.16, 12),
+    50: (1.53, 1.48, 1.29, 1.28, 15.6),
+    60: (1.15, 1.12, 1.14, 1.12, 0.9),
+    70: (1.13, 1.08, 1.06, 1.06, 6.2),
+    80: (1.06, 1.02, 1.05, 1.05, 0.95),
+    90: (1.15, 1.10, 1.17, 1.15, -1.8),
+    100: (1.17, 1.14, 1.19, 1.17, -1.7),
+}
 
 
 def table_2_samples():
@@ -289,11 +348,16 @@ def table_2_samples():
             rows.append((v, "side_by_side", td - e, tm - e))
     rows.append((50, "following", 1.40, 1.35))
     speed, kind, dd, dm = map(np.array, zip(*rows))
-    return xr.Dataset({"daf_displacement": (("sample", "station"), dd[:, None]),
-                       "daf_bending_moment": (("sample", "station"), dm[:, None]),
-                       "speed_kmh": ("sample", speed.astype(float)), "event_type": ("sample", kind),
-                       "n_vehicles": ("sample", np.where(kind == "single", 1, 2))},
-                      coords={"station": [20.0]})
+    return xr.Dataset(
+        {
+            "daf_displacement": (("sample", "station"), dd[:, None]),
+            "daf_bending_moment": (("sample", "station"), dm[:, None]),
+            "speed_kmh": ("sample", speed.astype(float)),
+            "event_type": ("sample", kind),
+            "n_vehicles": ("sample", np.where(kind == "single", 1, 2)),
+        },
+        coords={"station": [20.0]},
+    )
 
 
 def test_multiple_presence_reproduces_table_2():
@@ -335,18 +399,37 @@ def test_multiple_presence_without_event_type_uses_n_vehicles():
 
 # --------------------------------------------------------------------------- codes
 
+
 def test_code_comparison_structure(samples):
     freqs = {"ss20": 5.0, "cont3x40": 2.5}
     df = code_comparison(samples, freqs, n_axles=3)
-    assert list(df.columns) == ["bridge", "station", "response", "fundamental_frequency_hz", "n", "code",
-                                "formula", "source", "inputs", "code_daf", "simulated_daf", "simulated_ci_low",
-                                "simulated_ci_high", "ratio", "n_heavy", "heavy_mean_daf", "heavy_ratio"]
+    assert list(df.columns) == [
+        "bridge",
+        "station",
+        "response",
+        "fundamental_frequency_hz",
+        "n",
+        "code",
+        "formula",
+        "source",
+        "inputs",
+        "code_daf",
+        "simulated_daf",
+        "simulated_ci_low",
+        "simulated_ci_high",
+        "ratio",
+        "n_heavy",
+        "heavy_mean_daf",
+        "heavy_ratio",
+    ]
     # every station (10 m on ss20, 20 and 60 m on cont3x40) and response, every provision for each
     assert len(df) == 3 * 2 * len(CODE_PROVISIONS)
     assert set(df[df.bridge == "cont3x40"].station) == {20.0, 60.0}
     assert governing_stations(samples)[("cont3x40", "displacement")] == 20.0
     governing = code_comparison(samples, freqs, stations="governing")
-    assert len(governing) == 2 * 2 * len(CODE_PROVISIONS) and set(governing[governing.bridge == "cont3x40"].station) == {20.0}
+    assert len(governing) == 2 * 2 * len(CODE_PROVISIONS) and set(
+        governing[governing.bridge == "cont3x40"].station
+    ) == {20.0}
     r = df[(df.bridge == "ss20") & (df.response == "displacement") & (df.code == "JTG D60-2015")].iloc[0]
     assert r.code_daf == pytest.approx(jtg_d60_daf(5.0))
     assert r.simulated_daf == pytest.approx(np.quantile(_values(samples, "ss20", 10.0), 0.95), rel=1e-12)
@@ -372,6 +455,7 @@ def test_code_comparison_single_bridge_study(samples):
 
 # --------------------------------------------------------------------------- running statistics
 
+
 def test_running_statistics_match_direct_computation():
     rng = np.random.default_rng(5)
     x = rng.normal(1.12, 0.04, 60)
@@ -396,6 +480,7 @@ def test_running_statistics_match_direct_computation():
 
 # --------------------------------------------------------------------------- writing
 
+
 def test_format_number():
     assert format_number(1.23456) == "1.235"
     assert format_number(15.6862745) == "15.69"
@@ -410,8 +495,15 @@ def test_format_number():
 
 
 def test_write_table_csv_and_markdown(tmp_path):
-    df = pd.DataFrame({"bridge": ["ss20", "a|b"], "station": [10.0, 20.0], "n": [12, 3],
-                       "mean": [1.23456789, float("nan")], "reduction_pct": [15.6862745, -0.974721]})
+    df = pd.DataFrame(
+        {
+            "bridge": ["ss20", "a|b"],
+            "station": [10.0, 20.0],
+            "n": [12, 3],
+            "mean": [1.23456789, float("nan")],
+            "reduction_pct": [15.6862745, -0.974721],
+        }
+    )
     df.attrs["notes"] = ["DAF [-]; station [m]."]
     csv, md = write_table(df, tmp_path / "tables" / "demo")
     assert (csv.name, md.name) == ("demo.csv", "demo.md")
@@ -444,6 +536,7 @@ def test_written_summary_round_trips(samples, summary, tmp_path):
 
 # --------------------------------------------------------------------------- tiny studies
 
+
 @pytest.mark.parametrize("n", [1, 2])
 def test_every_table_of_a_one_or_two_sample_study(n, tmp_path):
     """A study of 1 or 2 samples (one bridge, one station) gives every table, without
@@ -457,13 +550,21 @@ def test_every_table_of_a_one_or_two_sample_study(n, tmp_path):
     assert len(top) == 2 and (top.n == n).all()
     r = top[top.response == "displacement"].iloc[0]
     assert r["mean"] == pytest.approx(np.mean(x), rel=1e-12) and r.n_heavy == 1
-    assert top[["mean_ci_low", "mean_ci_high", "characteristic_ci_low", "characteristic_ci_high"]].isna().all().all()
+    assert (
+        top[["mean_ci_low", "mean_ci_high", "characteristic_ci_low", "characteristic_ci_high"]]
+        .isna()
+        .all()
+        .all()
+    )
     mp = multiple_presence(ds)
     cc = code_comparison(ds, {"ss20": 5.0})
     assert len(cc) == 2 * len(CODE_PROVISIONS) and cc.simulated_ci_low.isna().all()
     assert (cc.n_heavy == 1).all()
-    for name, df, md_df in (("daf_summary", summary, headline_markdown(summary)), ("multiple_presence", mp, None),
-                            ("code_comparison", cc, None)):
+    for name, df, md_df in (
+        ("daf_summary", summary, headline_markdown(summary)),
+        ("multiple_presence", mp, None),
+        ("code_comparison", cc, None),
+    ):
         csv, md = write_table(df, tmp_path / name, markdown=md_df, metadata={"samples": "samples.nc", "n": n})
         back = pd.read_csv(csv)
         assert list(back.columns) == list(df.columns) and len(back) == len(df)

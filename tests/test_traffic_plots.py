@@ -19,20 +19,22 @@ def table():
     """100 vehicles of M1–M7 in two lanes, like a TVDUM Fig. 8 sample (built here)."""
     rng = np.random.default_rng(0)
     n = 100
-    return pd.DataFrame({
-        "vehicle_id": np.arange(n),
-        "model": rng.choice([f"M{k}" for k in range(1, 8)], n),
-        "gross_weight_kN": np.exp(rng.normal(np.log(150.0), 0.6, n)),
-        "position_m": -np.cumsum(rng.gamma(12.9, 2.3, n)),
-        "lane": rng.integers(0, 2, n),
-        "direction": 1,
-    })
+    return pd.DataFrame(
+        {
+            "vehicle_id": np.arange(n),
+            "model": rng.choice([f"M{k}" for k in range(1, 8)], n),
+            "gross_weight_kN": np.exp(rng.normal(np.log(150.0), 0.6, n)),
+            "position_m": -np.cumsum(rng.gamma(12.9, 2.3, n)),
+            "lane": rng.integers(0, 2, n),
+            "direction": 1,
+        }
+    )
 
 
 def _png_ok(path):
     assert path.is_file() and path.stat().st_size > 5000
     assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    assert not list(path.parent.glob(f".{path.name}.*"))        # no temporary file left
+    assert not list(path.parent.glob(f".{path.name}.*"))  # no temporary file left
 
 
 def test_traffic_sample(table, tmp_path):
@@ -67,21 +69,22 @@ def test_traffic_sample_into_axes_and_errors(table):
 
 
 def test_space_time(tmp_path):
-    traj = simulate_automaton({"road_length": 750, "density": 35, "steps": 200, "seed": 1,
-                               "directions": [1, -1]}).trajectories
+    traj = simulate_automaton(
+        {"road_length": 750, "density": 35, "steps": 200, "seed": 1, "directions": [1, -1]}
+    ).trajectories
     path = tmp_path / "space_time.png"
     fig = plot_space_time(traj, direction=-1, lane=1, path=path)
     ax = fig.axes[0]
     assert ax.get_xlabel() == "Position along the road [m]"
     assert ax.get_ylabel() == "Time [s]"
     assert "direction -1, lane 1" in ax.get_title()
-    assert fig.axes[1].get_ylabel() == "Speed [m/s]"            # the colour bar
+    assert fig.axes[1].get_ylabel() == "Speed [m/s]"  # the colour bar
     marks = ax.collections[0]
     sel = traj[(traj.direction == -1) & (traj.lane == 1)]
     assert len(marks.get_offsets()) == len(sel)
     xy = marks.get_offsets()
     assert xy[:, 0].min() >= 0 and xy[:, 0].max() < traj.attrs["road_length"]
-    assert ax.get_ylim()[0] > ax.get_ylim()[1]                 # time runs downwards
+    assert ax.get_ylim()[0] > ax.get_ylim()[1]  # time runs downwards
     _png_ok(path)
     # thinned to whole time rows when there are too many marks
     fig = plot_space_time(traj, max_points=1000)

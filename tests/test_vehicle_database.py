@@ -32,8 +32,8 @@ G = 9.81
 # TVDUM Table 1 / Fig. 3: the V-type each database model is built from, its number of axles,
 # its axle spacings [mm] and its axle weights [kg] (front to rear).
 TVDUM_FIG3 = {
-    "M1": ("V4", 2, [3750], [1995, 10000]),                      # medium truck (M1 = V1-V5)
-    "M2": ("V6", 3, [3750, 1300], [3750, 5500, 4100]),           # truck (M2 = V6-V8)
+    "M1": ("V4", 2, [3750], [1995, 10000]),  # medium truck (M1 = V1-V5)
+    "M2": ("V6", 3, [3750, 1300], [3750, 5500, 4100]),  # truck (M2 = V6-V8)
     "M3": ("V9", 4, [1900, 4500, 1350], [6490, 6490, 9000, 9000]),
     "M4": ("V10", 3, [3600, 9900], [6590, 11400, 9900]),
     "M5": ("V11", 4, [3750, 8600, 1300], [6500, 11500, 8970, 8970]),
@@ -43,8 +43,8 @@ TVDUM_FIG3 = {
 # Tractor axles of the trailer trucks: the long spacing (6.8-9.9 m) is the tractor-to-trailer gap.
 TRACTOR_AXLES = {"M4": 2, "M5": 2, "M6": 2, "M7": 3, "DIVINE_steel": 3, "DIVINE_air": 3}
 
-DIVINE_GVW = 425e3          # [N], seed paper section 2
-DIVINE_BOUNCE = {"DIVINE_steel": 2.0, "DIVINE_air": 1.53}   # [Hz], seed paper section 3.4
+DIVINE_GVW = 425e3  # [N], seed paper section 2
+DIVINE_BOUNCE = {"DIVINE_steel": 2.0, "DIVINE_air": 1.53}  # [Hz], seed paper section 3.4
 # The paper gives the bounce frequencies to 2-3 digits for a model whose geometry and mass
 # distribution it does not print (we had to assume them); +-0.15 Hz (7-10 %) is the accuracy
 # such a reconstruction can claim, and it still separates steel (2.0) from air (1.53).
@@ -62,8 +62,10 @@ ALL_IDS = [f"M{i}" for i in range(1, 8)] + ["DIVINE_steel", "DIVINE_air", "car",
 # vertical spring and damper) and Table 5 (D1 = D2: axle distance from the body's centre of
 # mass), typed in: body mass [kg], pitch inertia [kg m^2], wheel mass [kg], k_s, k_t [N/m],
 # c_s, c_t [N s/m], D [m].
-ZC14 = {"car": (1460.0, 1500.0, 37.75, 108730.0, 175500.0, 727.5, 727.5, 1.34),
-        "van": (4450.0, 13274.0, 105.0, 125000.0, 487500.0, 2500.0, 1000.0, 1.82)}
+ZC14 = {
+    "car": (1460.0, 1500.0, 37.75, 108730.0, 175500.0, 727.5, 727.5, 1.34),
+    "van": (4450.0, 13274.0, 105.0, 125000.0, 487500.0, 2500.0, 1000.0, 1.82),
+}
 # Legal gross masses [kg] of the Chinese over-limit regulation (MoT Order 2016 No. 62, Art. 3,
 # GB 1589-2016 limits) by axle count and type, and the DIVINE test weight (seed 002) [N].
 LEGAL_KG = {"M1": 18000, "M2": 25000, "M3": 31000, "M4": 27000, "M5": 36000, "M6": 43000, "M7": 49000}
@@ -85,8 +87,14 @@ def test_file_header():
     with open(default_database_path()) as fh:
         data = yaml.safe_load(fh)
     assert data["schema_version"] == 1
-    assert data["units"] == {"length": "m", "mass": "kg", "force": "N", "stiffness": "N/m",
-                             "damping": "N s/m", "inertia": "kg m^2"}
+    assert data["units"] == {
+        "length": "m",
+        "mass": "kg",
+        "force": "N",
+        "stiffness": "N/m",
+        "damping": "N s/m",
+        "inertia": "kg m^2",
+    }
 
 
 def test_ids(entries):
@@ -193,10 +201,17 @@ def test_divine_steel_versus_air(models, entries):
     """Same vehicle, only the drive/trailer suspension differs; air is softer: lower bounce,
     lower hop of the air-sprung axles (paper: 2 vs 1.53 Hz, 12.25-13.5 vs 11.57-11.74 Hz)."""
     ps, pa = entries["DIVINE_steel"]["parameters"], entries["DIVINE_air"]["parameters"]
-    for key in ("axle_spacings", "axle_loads", "axle_masses", "tyre_stiffness", "tractor_body_mass",
-                "kingpin_position", "tractor_axles"):
+    for key in (
+        "axle_spacings",
+        "axle_loads",
+        "axle_masses",
+        "tyre_stiffness",
+        "tractor_body_mass",
+        "kingpin_position",
+        "tractor_axles",
+    ):
         assert ps[key] == pa[key], key
-    assert ps["suspension_stiffness"][0] == pa["suspension_stiffness"][0]   # steer stays steel
+    assert ps["suspension_stiffness"][0] == pa["suspension_stiffness"][0]  # steer stays steel
     fs = characteristic_frequencies(models["DIVINE_steel"])
     fa = characteristic_frequencies(models["DIVINE_air"])
     assert min(fa["bounce"]) < min(fs["bounce"])

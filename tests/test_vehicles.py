@@ -18,8 +18,7 @@ def test_quarter_car_frequencies_closed_form():
     """Two-DOF quarter car: ω² are the roots of
     ms mu ω⁴ − [ms (ks + kt) + mu ks] ω² + ks kt = 0 (Cebon 1999, eq. 3.3)."""
     ms, mu, ks, kt = 4000.0, 500.0, 4e5, 2e6
-    car = quarter_car(dict(sprung_mass=ms, unsprung_mass=mu, suspension_stiffness=ks,
-                           tyre_stiffness=kt))
+    car = quarter_car(dict(sprung_mass=ms, unsprung_mass=mu, suspension_stiffness=ks, tyre_stiffness=kt))
     roots = np.roots([ms * mu, -(ms * (ks + kt) + mu * ks), ks * kt])
     expected = np.sort(np.sqrt(roots)) / (2 * np.pi)
     np.testing.assert_allclose(car.natural_frequencies()[0], expected, rtol=1e-12)
@@ -40,9 +39,16 @@ def test_rigid_truck_statics_and_uncoupled_bounce_pitch():
     massless-like heavy tyres): bounce √(2k/m), pitch √(2k a²/I).  With finite tyres the
     series stiffness k ks kt/(ks+kt) is used; axle masses small.  Loads: statics."""
     ks, kt, m, inertia, a = 3e5, 3e9, 10000.0, 4e4, 2.0
-    truck = rigid_truck(dict(body_mass=m, pitch_inertia=inertia, axle_offsets=[a, -a],
-                             axle_masses=[1e-3, 1e-3], suspension_stiffness=ks,
-                             tyre_stiffness=kt))
+    truck = rigid_truck(
+        dict(
+            body_mass=m,
+            pitch_inertia=inertia,
+            axle_offsets=[a, -a],
+            axle_masses=[1e-3, 1e-3],
+            suspension_stiffness=ks,
+            tyre_stiffness=kt,
+        )
+    )
     f = characteristic_frequencies(truck)
     k = ks * kt / (ks + kt)
     # the 1 g axle masses perturb the two-DOF result by ~2e-6 (measured): tolerance 1e-5
@@ -53,9 +59,16 @@ def test_rigid_truck_statics_and_uncoupled_bounce_pitch():
 
 def test_rigid_truck_from_axle_loads_reproduces_them():
     loads = [50e3, 100e3, 100e3]
-    truck = rigid_truck(dict(axle_spacings=[4.0, 1.3], axle_loads=loads, axle_masses=[500, 800, 800],
-                             suspension_stiffness=[3e5, 1e6, 1e6], tyre_stiffness=[1.75e6, 3.5e6, 3.5e6],
-                             pitch_radius_of_gyration=2.0))
+    truck = rigid_truck(
+        dict(
+            axle_spacings=[4.0, 1.3],
+            axle_loads=loads,
+            axle_masses=[500, 800, 800],
+            suspension_stiffness=[3e5, 1e6, 1e6],
+            tyre_stiffness=[1.75e6, 3.5e6, 3.5e6],
+            pitch_radius_of_gyration=2.0,
+        )
+    )
     np.testing.assert_allclose(truck.static_contact_force, loads)
     np.testing.assert_allclose(truck.contact_offset, [0.0, -4.0, -5.3])
     # statics: total mass times g equals the sum of the loads
@@ -67,12 +80,18 @@ def test_rigid_truck_from_axle_loads_reproduces_them():
 def test_tractor_semitrailer_constraint_and_statics():
     """n axles give n + 3 DOFs; the kinetic energy of a pure trailer pitch about the kingpin
     equals ½ (I_s + m_s d²) θ² (parallel-axis theorem, d = kingpin to trailer CoM)."""
-    p = dict(axle_spacings=[3.3, 1.3, 6.8, 1.31, 1.31],
-             axle_loads=np.array([5.5e4, 9.0e4, 9.0e4, 6.3e4, 6.3e4, 6.3e4]),
-             tractor_axles=3, kingpin_position=3.95, tractor_body_mass=5500.0,
-             tractor_pitch_inertia=2.0e4, trailer_pitch_inertia=2.5e5,
-             axle_masses=[600, 900, 900, 700, 700, 700], suspension_stiffness=1e6,
-             tyre_stiffness=3.5e6)
+    p = dict(
+        axle_spacings=[3.3, 1.3, 6.8, 1.31, 1.31],
+        axle_loads=np.array([5.5e4, 9.0e4, 9.0e4, 6.3e4, 6.3e4, 6.3e4]),
+        tractor_axles=3,
+        kingpin_position=3.95,
+        tractor_body_mass=5500.0,
+        tractor_pitch_inertia=2.0e4,
+        trailer_pitch_inertia=2.5e5,
+        axle_masses=[600, 900, 900, 700, 700, 700],
+        suspension_stiffness=1e6,
+        tyre_stiffness=3.5e6,
+    )
     v = tractor_semitrailer(p)
     assert v.n_dof == 9
     assert v.dof_labels[:3] == ("tractor_bounce", "tractor_pitch", "trailer_pitch")
@@ -93,15 +112,42 @@ def test_moving_force_axle_group():
     assert f.n_dof == 0 and f.length == pytest.approx(3.5)
 
 
-@pytest.mark.parametrize("builder, params, key", [
-    (sprung_mass, {"mass": -1, "stiffness": 1e5}, "parameters.mass"),
-    (sprung_mass, {"mass": 1000, "stiffness": 1e5, "colour": "red"}, "parameters.colour"),
-    (quarter_car, {"sprung_mass": 1000, "unsprung_mass": 100, "suspension_stiffness": 1e5}, "parameters.tyre_stiffness"),
-    (rigid_truck, {"axle_spacings": [3.0], "axle_loads": [1e4, 1e4, 1e4], "axle_masses": 100,
-                   "suspension_stiffness": 1e5, "tyre_stiffness": 1e6, "pitch_inertia": 1e4}, "parameters.axle_loads"),
-    (rigid_truck, {"axle_spacings": [3.0], "axle_loads": [1e4, 1e4], "axle_masses": 2000,
-                   "suspension_stiffness": 1e5, "tyre_stiffness": 1e6, "pitch_inertia": 1e4}, "parameters.axle_masses"),
-])
+@pytest.mark.parametrize(
+    "builder, params, key",
+    [
+        (sprung_mass, {"mass": -1, "stiffness": 1e5}, "parameters.mass"),
+        (sprung_mass, {"mass": 1000, "stiffness": 1e5, "colour": "red"}, "parameters.colour"),
+        (
+            quarter_car,
+            {"sprung_mass": 1000, "unsprung_mass": 100, "suspension_stiffness": 1e5},
+            "parameters.tyre_stiffness",
+        ),
+        (
+            rigid_truck,
+            {
+                "axle_spacings": [3.0],
+                "axle_loads": [1e4, 1e4, 1e4],
+                "axle_masses": 100,
+                "suspension_stiffness": 1e5,
+                "tyre_stiffness": 1e6,
+                "pitch_inertia": 1e4,
+            },
+            "parameters.axle_loads",
+        ),
+        (
+            rigid_truck,
+            {
+                "axle_spacings": [3.0],
+                "axle_loads": [1e4, 1e4],
+                "axle_masses": 2000,
+                "suspension_stiffness": 1e5,
+                "tyre_stiffness": 1e6,
+                "pitch_inertia": 1e4,
+            },
+            "parameters.axle_masses",
+        ),
+    ],
+)
 def test_parameter_errors_name_the_key(builder, params, key):
     with pytest.raises(ScenarioError) as err:
         builder(params)

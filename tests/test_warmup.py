@@ -12,16 +12,23 @@ from bridgevbi.io import write_netcdf_atomic
 from bridgevbi.solve import solvers
 from bridgevbi.warmup import warm_up
 
-QUARTER_CAR = {"sprung_mass": 9000.0, "unsprung_mass": 1000.0, "suspension_stiffness": 4.0e5,
-               "suspension_damping": 1.0e4, "tyre_stiffness": 3.0e6, "tyre_damping": 0.0}
+QUARTER_CAR = {
+    "sprung_mass": 9000.0,
+    "unsprung_mass": 1000.0,
+    "suspension_stiffness": 4.0e5,
+    "suspension_damping": 1.0e4,
+    "tyre_stiffness": 3.0e6,
+    "tyre_damping": 0.0,
+}
 
 
 def _scenario(bridge, speed=15.0, method="coupled"):
-    return {"bridge": bridge,
-            "vehicles": [{"model": "quarter_car", "parameters": QUARTER_CAR, "speed": speed,
-                          "position": -10.0}],
-            "road": {"approach_length": 10.0, "roughness": "B"},
-            "solver": {"time_step": 0.01, "method": method}}
+    return {
+        "bridge": bridge,
+        "vehicles": [{"model": "quarter_car", "parameters": QUARTER_CAR, "speed": speed, "position": -10.0}],
+        "road": {"approach_length": 10.0, "roughness": "B"},
+        "solver": {"time_step": 0.01, "method": method},
+    }
 
 
 def _modal_file(tmp_path):
@@ -38,8 +45,9 @@ def test_every_caller_runs_one_compiled_version(tmp_path):
     beam = {"spans": [20.0], "flexural_rigidity": 5e9, "mass_per_length": 1e4, "modes": 4}
     for method in ("coupled", "iterative"):
         bridgevbi.simulate(_scenario(beam, method=method), rng=np.random.default_rng(1))
-        bridgevbi.simulate(_scenario({"modal_file": _modal_file(tmp_path)}, method=method),
-                           rng=np.random.default_rng(1))
+        bridgevbi.simulate(
+            _scenario({"modal_file": _modal_file(tmp_path)}, method=method), rng=np.random.default_rng(1)
+        )
     warm_up()
     assert len(solvers._coupled_kernel.overloads) == 1
     assert len(solvers._iterative_kernel.overloads) == 1
@@ -74,15 +82,28 @@ def test_on_an_empty_cache_the_parent_compiles_once_and_the_workers_load(tmp_pat
     script.write_text(STUDY_SCRIPT)
     modal = _modal_file(tmp_path)
     scenarios = [_scenario({"modal_file": modal}, speed=14.0 + i) for i in range(4)]
-    proc = subprocess.run([sys.executable, str(script), json.dumps(scenarios), str(tmp_path / "chunks")],
-                          env=env, capture_output=True, text=True, timeout=600)
+    proc = subprocess.run(
+        [sys.executable, str(script), json.dumps(scenarios), str(tmp_path / "chunks")],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert proc.returncode == 0, proc.stderr[-3000:]
     out = json.loads(proc.stdout.strip().splitlines()[-1])
     assert out["parent_compiled"] == 1, out
     assert out["workers_compiled"] == 0 and out["workers_loaded"] >= 1, out
-    again = subprocess.run([sys.executable, "-c", "from bridgevbi.warmup import warm_up; "
-                            "print(warm_up(('coupled',))['coupled']['compiled'])"],
-                           env=env, capture_output=True, text=True, timeout=300)
+    again = subprocess.run(
+        [
+            sys.executable,
+            "-c",
+            "from bridgevbi.warmup import warm_up; print(warm_up(('coupled',))['coupled']['compiled'])",
+        ],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert again.stdout.strip() == "0", again.stdout + again.stderr
 
 

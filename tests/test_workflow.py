@@ -4,6 +4,7 @@ parameter changes, a broken config, lint."""
 import shutil
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -18,9 +19,20 @@ SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 pytestmark = pytest.mark.skipif(shutil.which("snakemake") is None, reason="snakemake not installed")
 
 
+# Every run writes under this temporary folder (the workflow's results_dir), never under the
+# checkout's results/: a test must not touch a user's studies.
+OUT = Path(tempfile.mkdtemp(prefix="bridgevbi-workflow-"))
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _remove_outputs():
+    yield
+    shutil.rmtree(OUT, ignore_errors=True)
+
+
 def run(*args, timeout=300):
-    return subprocess.run(SNAKEMAKE + list(args), cwd=ROOT, capture_output=True, text=True,
-                          timeout=timeout)
+    args = [*args, "--config", f"results_dir={OUT}"]
+    return subprocess.run(SNAKEMAKE + list(args), cwd=ROOT, capture_output=True, text=True, timeout=timeout)
 
 
 def write_config(tmp_path, name, **changes):
@@ -33,7 +45,7 @@ def write_config(tmp_path, name, **changes):
 
 @pytest.fixture(scope="module")
 def tiny_study():
-    results = ROOT / "results" / "ci_tiny"
+    results = OUT / "ci_tiny"
     shutil.rmtree(results, ignore_errors=True)
     proc = run("--cores", "2", "--configfile", str(TINY), "--quiet")
     assert proc.returncode == 0, proc.stderr[-3000:]
@@ -41,31 +53,34 @@ def tiny_study():
     shutil.rmtree(results, ignore_errors=True)
 
 
+@pytest.mark.slow
 def test_samples_contents(tiny_study):
     s = xr.open_dataset(tiny_study / "samples.nc")
     events = pd_read(tiny_study / "events" / "span15" / "light_summary.csv")
     n_light = min(5, len(events))
-    n_events = n_light + 2                                  # 13 dense vehicles: 2 platoons of 6
-    assert s.sizes["sample"] == n_events * 2                 # events x road classes
+    n_events = n_light + 2  # 13 dense vehicles: 2 platoons of 6
+    assert s.sizes["sample"] == n_events * 2  # events x road classes
     dense = s.traffic.values == "dense"
     assert set(s.event_type.values[dense]) == {"platoon"} and dense.sum() == 4
     assert (s.n_vehicles.values[dense] == 6).all()
-    assert list(s.station.values) == [7.5]                  # midspan by default
+    assert list(s.station.values) == [7.5]  # midspan by default
     assert set(s.road_class.values) == {"A", "C"}
     assert set(s.bridge.values) == {"span15"}
     # DAFs are ratios of recomputable peaks
-    np.testing.assert_allclose(s.daf_displacement.values,
-                               s.peak_displacement.values / s.peak_static_displacement.values)
+    np.testing.assert_allclose(
+        s.daf_displacement.values, s.peak_displacement.values / s.peak_static_displacement.values
+    )
     assert np.all((s.daf_displacement.values > 0.9) & (s.daf_displacement.values < 3.0))
     # class C roughness amplifies more than class A on average (paired: same events)
     a = s.daf_displacement.where(s.road_class == "A", drop=True).values
     c = s.daf_displacement.where(s.road_class == "C", drop=True).values
     assert c.mean() > a.mean()
-    assert "study_config" in s.attrs and "bridgevbi_version" in s.attrs or "version" in str(s.attrs)
+    assert ("study_config" in s.attrs and "bridgevbi_version" in s.attrs) or "version" in str(s.attrs)
     h = xr.open_dataset(tiny_study / "histories.nc")
     assert h.sizes["sample"] == 2
 
 
+@pytest.mark.slow
 def test_roughness_stage_and_seeds(tiny_study):
     """One realization per event and class on the bridge's road (approaches of 20 m and
     30 m beyond), two independent lanes; every sample names its realization and seed,
@@ -73,8 +88,7 @@ def test_roughness_stage_and_seeds(tiny_study):
     s = xr.load_dataset(tiny_study / "samples.nc")
     r = xr.load_dataset(tiny_study / "roughness" / "span15.nc")
     n_events = s.sizes["sample"] // 2
-    assert dict(r.elevation.sizes) == {"road_class": 2, "realization": n_events, "lane": 2,
-                                       "x": r.sizes["x"]}
+    assert dict(r.elevation.sizes) == {"road_class": 2, "realization": n_events, "lane": 2, "x": r.sizes["x"]}
     assert r.x.values[0] <= -50.0 and r.x.values[-1] >= 65.0
     assert "roughness_realization" in s.attrs["seed_rule"] or "roughness file" in s.attrs["seed_rule"]
     rank = {"A": 0, "C": 2}
@@ -95,22 +109,33 @@ def test_roughness_stage_and_seeds(tiny_study):
     assert "throughput" in timing and "samples/s" in timing
 
 
+@pytest.mark.slow
 def test_tables_and_figures(tiny_study, tmp_path):
     from bridgevbi.traffic.table import read_frame
 
     summary = read_frame(tiny_study / "tables" / "daf_summary.csv")
     s = xr.open_dataset(tiny_study / "samples.nc")
     # the pooled row of displacement DAFs at the bridge's station equals the samples' mean
-    pooled = summary[(summary.response == "displacement") & (summary.road_class == "all")
-                     & (summary.speed_band == "all") & (summary.event_type == "all")
-                     & (summary.traffic == "all")]
+    pooled = summary[
+        (summary.response == "displacement")
+        & (summary.road_class == "all")
+        & (summary.speed_band == "all")
+        & (summary.event_type == "all")
+        & (summary.traffic == "all")
+    ]
     assert len(pooled) == 1
     assert float(pooled["mean"].iloc[0]) == pytest.approx(float(s.daf_displacement.mean()), rel=1e-5)
     codes = read_frame(tiny_study / "tables" / "code_comparison.csv")
     assert {"AASHTO LRFD", "JTG D60-2015"} <= set(codes["code"])
     assert (tiny_study / "tables" / "multiple_presence.md").read_text().startswith("|")
-    for name in ("daf_by_road_class", "daf_vs_speed", "daf_vs_weight", "convergence",
-                 "solve_time", "time_history_span15"):
+    for name in (
+        "daf_by_road_class",
+        "daf_vs_speed",
+        "daf_vs_weight",
+        "convergence",
+        "solve_time",
+        "time_history_span15",
+    ):
         png = tiny_study / "figures" / f"{name}.png"
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     report = tmp_path / "report.html"
@@ -125,26 +150,34 @@ def pd_read(path):
     return read_frame(path)
 
 
+@pytest.mark.slow
 def test_rerun_is_a_no_op(tiny_study):
     proc = run("-n", "--cores", "2", "--configfile", str(TINY))
     assert proc.returncode == 0
     assert "Nothing to be done" in proc.stdout + proc.stderr
 
 
+@pytest.mark.slow
 def test_one_and_two_workers_identical(tiny_study, tmp_path):
     cfg = write_config(tmp_path, "one", study="ci_tiny_one")
     try:
         proc = run("--cores", "1", "--configfile", str(cfg), "--quiet")
         assert proc.returncode == 0, proc.stderr[-3000:]
         a = xr.open_dataset(tiny_study / "samples.nc")
-        b = xr.open_dataset(ROOT / "results" / "ci_tiny_one" / "samples.nc")
-        for name in ("daf_displacement", "daf_bending_moment", "peak_displacement",
-                     "peak_bending_moment", "total_weight"):
+        b = xr.open_dataset(OUT / "ci_tiny_one" / "samples.nc")
+        for name in (
+            "daf_displacement",
+            "daf_bending_moment",
+            "peak_displacement",
+            "peak_bending_moment",
+            "total_weight",
+        ):
             np.testing.assert_array_equal(a[name].values, b[name].values)
     finally:
-        shutil.rmtree(ROOT / "results" / "ci_tiny_one", ignore_errors=True)
+        shutil.rmtree(OUT / "ci_tiny_one", ignore_errors=True)
 
 
+@pytest.mark.slow
 def test_changing_road_classes_reruns_only_design_and_solve(tiny_study, tmp_path):
     cfg = write_config(tmp_path, "classes", road_classes=["A", "B"])
     proc = run("-n", "--cores", "2", "--configfile", str(cfg), "--quiet", "rules")
@@ -155,6 +188,7 @@ def test_changing_road_classes_reruns_only_design_and_solve(tiny_study, tmp_path
         assert rule not in out, out
 
 
+@pytest.mark.slow
 def test_changing_the_time_step_keeps_traffic_and_roads(tiny_study, tmp_path):
     """A solver parameter reruns the design and the solves; the traffic, the modal model,
     the events and the road roughness realizations stay."""
@@ -167,6 +201,7 @@ def test_changing_the_time_step_keeps_traffic_and_roads(tiny_study, tmp_path):
         assert rule not in out, out
 
 
+@pytest.mark.slow
 def test_broken_config_names_the_key(tmp_path):
     cfg = write_config(tmp_path, "broken", road_classes=["Z"])
     proc = run("-n", "--cores", "1", "--configfile", str(cfg))
@@ -174,6 +209,7 @@ def test_broken_config_names_the_key(tmp_path):
     assert "road_classes" in proc.stderr + proc.stdout
 
 
+@pytest.mark.slow
 def test_lint_and_default_dry_run():
     proc = run("--lint")
     assert proc.returncode == 0, proc.stdout[-2000:]
@@ -181,6 +217,7 @@ def test_lint_and_default_dry_run():
     assert proc.returncode == 0, proc.stderr[-2000:]
 
 
+@pytest.mark.slow
 def test_bad_input_found_by_a_stage_is_one_line_naming_the_key(tmp_path):
     """Input the schema cannot judge (a stream of 13 vehicles cut into platoons of 100)
     stops the run in the events stage with one line naming the key, in the stage's log
@@ -190,7 +227,7 @@ def test_bad_input_found_by_a_stage_is_one_line_naming_the_key(tmp_path):
     cfg["traffic"][1]["events"] = {"method": "platoon", "vehicles_per_event": 100}
     path = tmp_path / "bad_stage.yaml"
     path.write_text(yaml.safe_dump(cfg))
-    results = ROOT / "results" / "ci_tiny_bad_stage"
+    results = OUT / "ci_tiny_bad_stage"
     try:
         proc = run("--cores", "1", "--configfile", str(path), "--quiet")
         out = proc.stdout + proc.stderr
@@ -204,19 +241,22 @@ def test_bad_input_found_by_a_stage_is_one_line_naming_the_key(tmp_path):
         shutil.rmtree(results, ignore_errors=True)
 
 
+@pytest.mark.slow
 def test_a_users_config_stands_alone(tmp_path):
     """A study given with --configfile is not layered over config/config.yaml: keys it
     omits take the schema default. The default study lists a single-event scenario
     (yang_yau_sprung_mass) and three streams; a user's config that names neither plans no
     simulate_event job and only its own stream, under results/<config file name>/."""
-    path = tmp_path / "ci_mine.yaml"       # no `study` key: results/ci_mine/, not results/default/
-    path.write_text("bridges: [{name: b1, spans: [15.0], flexural_rigidity: 8.0e9, mass_per_length: 8000.0}]\n"
-                    "traffic: [{name: t1, sampler: {n_vehicles: 5}}]\n")
+    path = tmp_path / "ci_mine.yaml"  # no `study` key: results/ci_mine/, not results/default/
+    path.write_text(
+        "bridges: [{name: b1, spans: [15.0], flexural_rigidity: 8.0e9, mass_per_length: 8000.0}]\n"
+        "traffic: [{name: t1, sampler: {n_vehicles: 5}}]\n"
+    )
     proc = run("-n", "--cores", "1", "--configfile", str(path))
     out = proc.stdout + proc.stderr
     assert proc.returncode == 0, out[-3000:]
     assert "simulate_event" not in out, out[-3000:]
-    assert "results/ci_mine/traffic/t1.parquet" in out
+    assert f"{OUT}/ci_mine/traffic/t1.parquet" in out
     for stream in ("two_way", "general", "busy"):
         assert f"traffic/{stream}.parquet" not in out, out[-3000:]
     # without --configfile the default study still runs, scenario included
@@ -240,6 +280,7 @@ chunk_size: 1
 
 # keep_histories 0, the smallest the schema allows; the representative history figure is
 # re-simulated from the design whatever is kept, and a kept history is the tiny study's
+@pytest.mark.slow
 @pytest.mark.parametrize("keep", [0])
 def test_the_smallest_study_runs_end_to_end(keep, tmp_path):
     """One bridge, one station, one vehicle, one event, one road class, no kept history:
@@ -247,15 +288,16 @@ def test_the_smallest_study_runs_end_to_end(keep, tmp_path):
     that vehicle's weight."""
     path = tmp_path / "smallest.yaml"
     path.write_text(SMALLEST.replace("{keep}", str(keep)).replace("ci_smallest", f"ci_smallest{keep}"))
-    results = ROOT / "results" / f"ci_smallest{keep}"
+    results = OUT / f"ci_smallest{keep}"
     shutil.rmtree(results, ignore_errors=True)
     try:
         proc = run("--cores", "2", "--configfile", str(path), "--quiet")
         assert proc.returncode == 0, (proc.stdout + proc.stderr)[-4000:]
         s = xr.load_dataset(results / "samples.nc")
         assert s.sizes["sample"] == 1 and list(s.station.values) == [6.0]
-        np.testing.assert_allclose(s.daf_displacement.values,
-                                   s.peak_displacement.values / s.peak_static_displacement.values)
+        np.testing.assert_allclose(
+            s.daf_displacement.values, s.peak_displacement.values / s.peak_static_displacement.values
+        )
         from bridgevbi.study.pipeline import FIGURES, TABLES
 
         figures = {p.name for p in (results / "figures").glob("*.png")}
@@ -265,10 +307,12 @@ def test_the_smallest_study_runs_end_to_end(keep, tmp_path):
         import pandas as pd
 
         for name in TABLES:
-            pd.read_csv(results / "tables" / f"{name}.csv")      # plain pandas reads every table
+            pd.read_csv(results / "tables" / f"{name}.csv")  # plain pandas reads every table
         # one vehicle: a single-vehicle event of that vehicle's weight
         traffic = pd.read_parquet(results / "traffic" / "few.parquet")
         assert str(s.event_type.values[0]) == "single" and int(s.n_vehicles.values[0]) == 1
-        assert float(s.total_weight.values[0]) == pytest.approx(1e3 * traffic.gross_weight_kN.iloc[0], rel=1e-9)
+        assert float(s.total_weight.values[0]) == pytest.approx(
+            1e3 * traffic.gross_weight_kN.iloc[0], rel=1e-9
+        )
     finally:
         shutil.rmtree(results, ignore_errors=True)

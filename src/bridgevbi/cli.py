@@ -52,9 +52,11 @@ def _vehicles(args) -> int:
         model = vehicle_from_database(vid, path=args.database)
         f = characteristic_frequencies(model)
         fmt = lambda v: ", ".join(f"{x:.2f}" for x in v) or "-"  # noqa: E731
-        print(f"{vid:14s} {model.n_contacts} axles {model.gross_weight / 1e3:7.1f} kN  "
-              f"bounce {fmt(f['bounce'])} Hz; pitch {fmt(f['pitch'])} Hz; axle hop {fmt(f['axle_hop'])} Hz"
-              f"  {entry.get('description', '')}")
+        print(
+            f"{vid:14s} {model.n_contacts} axles {model.gross_weight / 1e3:7.1f} kN  "
+            f"bounce {fmt(f['bounce'])} Hz; pitch {fmt(f['pitch'])} Hz; axle hop {fmt(f['axle_hop'])} Hz"
+            f"  {entry.get('description', '')}"
+        )
     return 0
 
 
@@ -71,10 +73,12 @@ TRAFFIC_METHODS = ("monte_carlo", "cellular_automaton")
 
 
 def _traffic(args) -> int:
+    # deferred, as every command's modules are: jsonschema and pandas (0.1 s and 0.4 s)
+    from bridgevbi.config.schema import schema_default
     from bridgevbi.traffic.table import write_frame, write_table
 
     config = _load_config(args.config)
-    method = config.pop("method", "monte_carlo")
+    method = config.pop("method", schema_default("traffic", "method"))
     if method not in TRAFFIC_METHODS:
         raise ScenarioError("method", f"expected one of {list(TRAFFIC_METHODS)}, got {method!r}")
     if method == "monte_carlo":
@@ -105,17 +109,20 @@ def _traffic(args) -> int:
 
 
 def _events(args) -> int:
-    from bridgevbi.traffic.events import cut_events, event_statistics
+    from bridgevbi.traffic.events import DEFAULT_LEAD_IN, cut_events, event_statistics
     from bridgevbi.traffic.table import read_table, write_frame
 
     table = read_table(args.traffic)
     grouping = {"method": "platoon", "vehicles_per_event": args.platoon} if args.platoon is not None else {}
-    vehicles, summary = cut_events(table, args.bridge_length, lead_in_length=args.lead_in, **grouping)
+    lead_in = DEFAULT_LEAD_IN if args.lead_in is None else args.lead_in
+    vehicles, summary = cut_events(table, args.bridge_length, lead_in_length=lead_in, **grouping)
     if len(summary) == 0:
         key = "--platoon" if args.platoon is not None else "traffic"
-        raise ScenarioError(key, f"no event in the {len(table)} vehicles of {args.traffic}"
-                                 + (f": a platoon needs {args.platoon} of them in every lane"
-                                    if args.platoon is not None else ""))
+        raise ScenarioError(
+            key,
+            f"no event in the {len(table)} vehicles of {args.traffic}"
+            + (f": a platoon needs {args.platoon} of them in every lane" if args.platoon is not None else ""),
+        )
     write_frame(vehicles, args.output)
     summary_path = args.summary or str(args.output).rsplit(".", 1)[0] + "_summary.csv"
     write_frame(summary, summary_path)
@@ -130,14 +137,19 @@ def _events(args) -> int:
 
 def _wim(args) -> int:
     from bridgevbi.traffic.table import write_table
-    from bridgevbi.traffic.wim import read_wim_csv
+    from bridgevbi.traffic.wim import DEFAULT_MISFIT_WARNING, read_wim_csv
 
+    misfit = DEFAULT_MISFIT_WARNING if args.misfit_warning is None else args.misfit_warning
     with warnings.catch_warnings():
         # the misfits are printed below, one line each; the warning would repeat them
         warnings.filterwarnings("ignore", message=".*fit their model.s axle spacings worse")
-        table, report = read_wim_csv(args.csv, bad_rows="skip" if args.skip_bad_rows else "error",
-                                     speed_unit=args.speed_unit, misfit_warning_m=args.misfit_warning,
-                                     skip_hint="--skip-bad-rows")
+        table, report = read_wim_csv(
+            args.csv,
+            bad_rows="skip" if args.skip_bad_rows else "error",
+            speed_unit=args.speed_unit,
+            misfit_warning_m=misfit,
+            skip_hint="--skip-bad-rows",
+        )
     write_table(table, args.output)
     print(f"{len(table)} vehicles -> {args.output}")
     for key, value in report.items():
@@ -146,9 +158,11 @@ def _wim(args) -> int:
                 print(f"spacing misfit [m RMS]: max {max(value):.3f}, mean {sum(value) / len(value):.3f}")
         elif key == "misfits":
             for m in value:
-                print(f"warning: {args.csv}: line {m['line']}: axle spacings misfit model "
-                      f"{m['model']} by {m['misfit_m']:.2f} m RMS (> {args.misfit_warning:g} m)",
-                      file=sys.stderr)
+                print(
+                    f"warning: {args.csv}: line {m['line']}: axle spacings misfit model "
+                    f"{m['model']} by {m['misfit_m']:.2f} m RMS (> {misfit:g} m)",
+                    file=sys.stderr,
+                )
         elif value:
             print(f"{key}: {value}")
     return 0
@@ -173,27 +187,56 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("config", help="traffic configuration YAML (method: monte_carlo | cellular_automaton)")
     t.add_argument("-o", "--output", required=True, help="Parquet or CSV file to write")
     t.add_argument("--seed", type=int, default=None, help="override the configuration's seed")
-    t.add_argument("--plot", default=None, help="also draw the sample (TVDUM Fig. 8 style) or the space-time diagram to this PNG")
+    t.add_argument(
+        "--plot",
+        default=None,
+        help="also draw the sample (TVDUM Fig. 8 style) or the space-time diagram to this PNG",
+    )
     t.set_defaults(func=_traffic)
     e = sub.add_parser("events", help="cut a traffic table into multiple-presence events")
     e.add_argument("traffic", help="traffic table (Parquet or CSV)")
     e.add_argument("--bridge-length", type=float, required=True, help="deck length [m]")
-    e.add_argument("--lead-in", type=float, default=50.0, help="approach length before the first vehicle enters [m]")
+    # the defaults of --lead-in and --misfit-warning are the package's (scenario schema's
+    # road.approach_length, traffic.wim.DEFAULT_MISFIT_WARNING), read when the command runs
+    # so that building the parser imports neither the schemas nor pandas
+    e.add_argument(
+        "--lead-in",
+        type=float,
+        default=None,
+        metavar="L",
+        help="approach [m] before the first vehicle enters (default: the scenario "
+        "schema's road.approach_length)",
+    )
     e.add_argument("-o", "--output", required=True, help="vehicles by event (Parquet or CSV)")
     e.add_argument("--summary", default=None, help="event summary file (default: OUTPUT_summary.csv)")
-    e.add_argument("--platoon", type=int, default=None, metavar="N",
-                   help="cut platoons of N consecutive vehicles instead (dense traffic, TVDUM samples)")
+    e.add_argument(
+        "--platoon",
+        type=int,
+        default=None,
+        metavar="N",
+        help="cut platoons of N consecutive vehicles instead (dense traffic, TVDUM samples)",
+    )
     e.set_defaults(func=_events)
     w = sub.add_parser("wim", help="import weigh-in-motion records as a traffic table")
     w.add_argument("csv", help="WIM CSV (timestamp, lane, direction, speed, axle_spacings, axle_loads)")
     w.add_argument("-o", "--output", required=True, help="traffic table to write (Parquet or CSV)")
-    w.add_argument("--skip-bad-rows", action="store_true", help="skip and report malformed rows instead of stopping")
+    w.add_argument(
+        "--skip-bad-rows", action="store_true", help="skip and report malformed rows instead of stopping"
+    )
     w.add_argument("--speed-unit", default="m/s", choices=["m/s", "km/h"], help="unit of the speed column")
-    w.add_argument("--misfit-warning", type=float, default=1.0, metavar="M",
-                   help="warn about records whose axle spacings misfit the matched model by more than M m RMS")
+    w.add_argument(
+        "--misfit-warning",
+        type=float,
+        default=None,
+        metavar="M",
+        help="warn about records whose axle spacings misfit the matched model by more than "
+        "M m RMS (default: bridgevbi.traffic.wim.DEFAULT_MISFIT_WARNING)",
+    )
     w.set_defaults(func=_wim)
     v = sub.add_parser("vehicles", help="list the vehicle database with frequencies")
-    v.add_argument("--database", default=None, help="database YAML (default: the package's data/vehicles/database.yaml)")
+    v.add_argument(
+        "--database", default=None, help="database YAML (default: the package's data/vehicles/database.yaml)"
+    )
     v.set_defaults(func=_vehicles)
     k = sub.add_parser("warmup", help="compile the numba kernels into the machine's cache")
     k.set_defaults(func=_warmup)
@@ -216,7 +259,7 @@ def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     with warnings.catch_warnings():
         warnings.showwarning = _one_line_warning
-        warnings.simplefilter("default", InputWarning)     # each distinct warning once
+        warnings.simplefilter("default", InputWarning)  # each distinct warning once
         try:
             return args.func(args)
         except ScenarioError as exc:

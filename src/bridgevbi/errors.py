@@ -9,6 +9,7 @@ inside numpy for a typing mistake in their YAML.
 
 from __future__ import annotations
 
+import os
 import warnings
 
 
@@ -23,12 +24,12 @@ class ScenarioError(ValueError):
         What was expected, e.g. ``"expected a finite number [m]"``.
     """
 
-    def __init__(self, key: str, message: str):
+    def __init__(self, key: str, message: str) -> None:
         self.key = key
         self.message = message
         super().__init__(f"{key}: {message}" if key else message)
 
-    def __reduce__(self):
+    def __reduce__(self) -> tuple[type[ScenarioError], tuple[str, str]]:
         # so that the error survives pickling back from a dask worker
         return (type(self), (self.key, self.message))
 
@@ -50,10 +51,10 @@ class OutputError(RuntimeError):
     was left behind: the temporary file is removed and an earlier file of the same name
     is untouched. The message is one line: the file and the reason."""
 
-    def __init__(self, path, reason: str):
+    def __init__(self, path: str | os.PathLike[str], reason: str) -> None:
         self.path = str(path)
         self.reason = reason
         super().__init__(f"cannot write {path}: {reason}")
 
-    def __reduce__(self):
+    def __reduce__(self) -> tuple[type[OutputError], tuple[str, str]]:
         return (type(self), (self.path, self.reason))

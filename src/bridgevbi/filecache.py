@@ -13,15 +13,26 @@ from __future__ import annotations
 import dataclasses
 import functools
 import os
-from collections.abc import Callable
-from typing import Any, TypeVar
+from collections.abc import Callable, Hashable
+from typing import Any, Protocol, TypeVar, cast
 
 import numpy as np
 
 T = TypeVar("T")
+T_co = TypeVar("T_co", covariant=True)
 
 
-def freeze(value: Any) -> Any:
+class CachedReader(Protocol[T_co]):
+    """What :func:`file_cached` makes of a reader: called as the reader was, with the
+    controls of its :func:`functools.lru_cache`."""
+
+    cache_clear: Callable[[], None]
+    cache_info: Callable[[], functools._CacheInfo]
+
+    def __call__(self, path: str | os.PathLike[str], *args: Hashable) -> T_co: ...
+
+
+def freeze(value: T) -> T:
     """``value`` with every numpy array inside it (tuples, lists, dicts, frozen dataclasses)
     flagged read-only, in place; returns ``value``."""
     if isinstance(value, np.ndarray):
@@ -38,24 +49,32 @@ def freeze(value: Any) -> Any:
     return value
 
 
-def file_cached(maxsize: int = 16) -> Callable[[Callable[..., T]], Callable[..., T]]:
+def file_cached(maxsize: int = 16) -> Callable[[Callable[..., T]], CachedReader[T]]:
     """Decorator: cache ``read(path, *args)`` on ``(path, mtime, size, *args)``.
 
-    ``args`` must be hashable.  The reader gets the path as the caller wrote it, so its
-    messages name that file; ``cache_clear`` and ``cache_info`` are those of
-    :func:`functools.lru_cache`.  A missing file raises :class:`OSError` before ``read``.
+    ``args`` must be hashable.  The reader gets the path as the caller wrote it (as a
+    string, ``os.fspath``), so its messages name that file; ``cache_clear`` and
+    ``cache_info`` are those of :func:`functools.lru_cache`.  A missing file raises
+    :class:`OSError` (:class:`FileNotFoundError`) before ``read``; an exception of ``read``
+    is not cached.
     """
-    def decorate(read: Callable[..., T]) -> Callable[..., T]:
+
+    def decorate(read: Callable[..., T]) -> CachedReader[T]:
         @functools.lru_cache(maxsize=maxsize)
         def cached(path: str, mtime_ns: int, size: int, *args: Any) -> T:
-            return freeze(read(path, *args))
+            value = read(path, *args)
+            freeze(value)
+            return value
 
         @functools.wraps(read)
-        def wrapper(path: str | os.PathLike[str], *args: Any) -> T:
+        def wrapper(path: str | os.PathLike[str], *args: Hashable) -> T:
             st = os.stat(path)
             return cached(os.fspath(path), st.st_mtime_ns, st.st_size, *args)
 
-        wrapper.cache_clear = cached.cache_clear  # type: ignore[attr-defined]
-        wrapper.cache_info = cached.cache_info  # type: ignore[attr-defined]
-        return wrapper
+        # the wrapper is given the cache's controls here, which is what makes it a CachedReader
+        reader = cast("CachedReader[T]", wrapper)
+        reader.cache_clear = cached.cache_clear
+        reader.cache_info = cached.cache_info
+        return reader
+
     return decorate

@@ -8,10 +8,13 @@ half-written NetCDF behind.
 from __future__ import annotations
 
 import errno
+import json
 import os
 import shutil
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import xarray as xr
@@ -26,7 +29,7 @@ def netcdf_safe(ds: xr.Dataset) -> xr.Dataset:
     file's ``encoding["dtype"]`` (say ``<U4``), which would silently truncate longer
     strings on writing; string variables are therefore written with no dtype encoding.
     """
-    out = ds.copy()
+    out: xr.Dataset = ds.copy()
     for name in list(out.variables):
         var = out[name].variable
         if var.dtype == object:
@@ -41,7 +44,7 @@ def netcdf_safe(ds: xr.Dataset) -> xr.Dataset:
     return out
 
 
-def _to_netcdf(ds: xr.Dataset, path) -> None:
+def _to_netcdf(ds: xr.Dataset, path: str | os.PathLike[str]) -> None:
     """``ds.to_netcdf(path)`` (NetCDF4) with a process-local write lock.
 
     Inside a dask.distributed client or worker xarray guards every NetCDF write with a
@@ -52,14 +55,14 @@ def _to_netcdf(ds: xr.Dataset, path) -> None:
     """
     try:
         import dask
-    except ImportError:      # dask is optional: without it xarray uses a local lock anyway
+    except ImportError:  # dask is optional: without it xarray uses a local lock anyway
         netcdf_safe(ds).to_netcdf(path, engine="netcdf4")
         return
     with dask.config.set(scheduler="synchronous"):
         netcdf_safe(ds).to_netcdf(path, engine="netcdf4")
 
 
-def write_atomic(path, write, suffix: str = ".tmp") -> Path:
+def write_atomic(path: str | os.PathLike[str], write: Callable[[str], object], suffix: str = ".tmp") -> Path:
     """Call ``write(tmp_path)`` on a temporary file beside ``path``, then rename it onto
     ``path``; on any error the temporary file is removed and ``path`` is untouched.
 
@@ -87,9 +90,13 @@ def write_atomic(path, write, suffix: str = ".tmp") -> Path:
 
 
 #: errno values that mean "this folder cannot take the file", not a bug.
-_STORAGE_ERRNOS = {errno.ENOSPC: "no space left on device", errno.EDQUOT: "disk quota exceeded",
-                   errno.EROFS: "read-only file system", errno.EACCES: "permission denied",
-                   errno.EPERM: "operation not permitted"}
+_STORAGE_ERRNOS = {
+    errno.ENOSPC: "no space left on device",
+    errno.EDQUOT: "disk quota exceeded",
+    errno.EROFS: "read-only file system",
+    errno.EACCES: "permission denied",
+    errno.EPERM: "operation not permitted",
+}
 
 
 def _write_failure(exc: BaseException, folder: Path) -> str | None:
@@ -110,20 +117,32 @@ def _write_failure(exc: BaseException, folder: Path) -> str | None:
     return None
 
 
-def write_text_atomic(path, text: str) -> Path:
+def write_text_atomic(path: str | os.PathLike[str], text: str) -> Path:
     """Write a UTF-8 text file atomically (see :func:`write_atomic`)."""
-    def write(tmp):
+
+    def write(tmp: str) -> None:
         with open(tmp, "w", encoding="utf-8", newline="") as fh:
             fh.write(text)
+
     return write_atomic(path, write)
 
 
-def write_bytes_atomic(path, data: bytes) -> Path:
+def write_bytes_atomic(path: str | os.PathLike[str], data: bytes) -> Path:
     """Write ``data`` to ``path`` atomically (see :func:`write_atomic`)."""
-    def write(tmp):
+
+    def write(tmp: str) -> None:
         with open(tmp, "wb") as fh:
             fh.write(data)
+
     return write_atomic(path, write)
+
+
+def write_json_atomic(path: str | os.PathLike[str], data: Any, indent: int | None = 1) -> Path:
+    """Write ``data`` as a JSON file atomically (see :func:`write_atomic`).
+
+    Values JSON has no type for (paths, numpy scalars) are written as their ``str``.
+    """
+    return write_text_atomic(path, json.dumps(data, indent=indent, default=str))
 
 
 def netcdf_bytes(ds: xr.Dataset) -> bytes:
@@ -143,12 +162,12 @@ def netcdf_bytes(ds: xr.Dataset) -> bytes:
         os.unlink(tmp)
 
 
-def write_netcdf_atomic(ds: xr.Dataset, path) -> Path:
+def write_netcdf_atomic(ds: xr.Dataset, path: str | os.PathLike[str]) -> Path:
     """Write ``ds`` to ``path`` (NetCDF4) via a temporary file and an atomic rename."""
     return write_atomic(path, lambda tmp: _to_netcdf(ds, tmp))
 
 
-def signed_peak(values) -> float:
+def signed_peak(values: Any) -> float:
     """The value of largest magnitude, with its sign (NaN when there is none).
 
     A DAF is max|dynamic| / max|static|, so the summary must print the peaks it is made of:
@@ -169,7 +188,7 @@ def _moment_sense(value: float) -> str:
     return " sagging" if value > 0 else " hogging"
 
 
-def _daf_text(daf) -> str:
+def _daf_text(daf: Any) -> str:
     value = float(daf)
     return f"{value:.4f}" if np.isfinite(value) else "n/a (negligible static effect here)"
 
@@ -182,7 +201,8 @@ def summary_lines(ds: xr.Dataset) -> list[str]:
     """
     lines = [
         f"method {ds.attrs.get('method')}, {ds.sizes['time']} steps of {ds.attrs.get('time_step_s'):g} s, "
-        f"{ds.sizes['mode']} modes, {ds.sizes['vehicle']} vehicle(s), solver {ds.attrs.get('solver_wall_time_s', np.nan):.3f} s",
+        f"{ds.sizes['mode']} modes, {ds.sizes['vehicle']} vehicle(s), solver "
+        f"{ds.attrs.get('solver_wall_time_s', np.nan):.3f} s",
     ]
     for i, x in enumerate(ds.station.values):
         w = signed_peak(ds.displacement.isel(station=i).values)

@@ -1,30 +1,35 @@
 """One traffic event from scenario to xarray Dataset: ``bridgevbi.simulate``.
 
-The pieces, each in its own module: the bridge's modes (:mod:`bridgevbi.beam`,
-:mod:`bridgevbi.modal_io`), the vehicles (:mod:`bridgevbi.vehicles`,
-:mod:`bridgevbi.database`) and their motion (:mod:`bridgevbi.kinematics`), the road
-(:mod:`bridgevbi.road`), the time integration (:mod:`bridgevbi.solvers`) and the response
-recovery (:mod:`bridgevbi.recovery`).  This module only wires them together and labels
-the result; it writes nothing.
+The pieces, each in its own module: the scenario and its defaults
+(:mod:`bridgevbi.config.scenario`, the schema's), the bridge's modes
+(:mod:`bridgevbi.bridge.build`), the vehicles (:mod:`bridgevbi.vehicles.database`) and their
+motion (:mod:`bridgevbi.vehicles.kinematics`), the road (:mod:`bridgevbi.road.profile`), the
+time integration (:mod:`bridgevbi.solve.solvers`) and the response recovery
+(:mod:`bridgevbi.solve.recovery`).  This module only wires them together and labels the
+result; it writes nothing.
 """
 
 from __future__ import annotations
 
 import json
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, cast
 
 import numpy as np
 import xarray as xr
+from numpy.typing import NDArray
 
 from bridgevbi._version import __version__
 from bridgevbi.bridge.build import build_bridge
 from bridgevbi.bridge.modal import ModalBridge
-from bridgevbi.config.loading import load_scenario
+from bridgevbi.config.scenario import Scenario, given_or_default
 from bridgevbi.errors import ScenarioError, warn_input
-from bridgevbi.road.profile import build_road_profile
+from bridgevbi.road.profile import RoadProfile, build_road_profile
 from bridgevbi.solve import checks
 from bridgevbi.solve.newmark import NewmarkParameters
-from bridgevbi.solve.problem import Problem
+from bridgevbi.solve.problem import Problem, SolverResult
 from bridgevbi.solve.recovery import (
     NEGLIGIBLE_STATIC,
     bridge_responses,
@@ -34,13 +39,17 @@ from bridgevbi.solve.recovery import (
 from bridgevbi.solve.solvers import SOLVERS
 from bridgevbi.vehicles.database import build_vehicle
 from bridgevbi.vehicles.kinematics import activity, exit_time, kinematics_from_spec
-from bridgevbi.vehicles.model import as_moving_forces
+from bridgevbi.vehicles.model import VehicleModel, as_moving_forces
+
+FloatArray = NDArray[np.float64]
 
 #: Extra road [m] beyond the approach ends so that every axle of an active vehicle is on it.
 _ROAD_MARGIN = 1.0
 
 
-def default_time_step(models, bridge: ModalBridge, vehicle_freqs=None) -> float:
+def default_time_step(
+    models: Sequence[VehicleModel], bridge: ModalBridge, vehicle_freqs: checks.KeyedFrequencies | None = None
+) -> float:
     """1/(20 f) with f the highest vehicle frequency or the first bridge frequency, in
     [1e-4, 0.01] s: 20 steps per period keep the period error of the average-acceleration
     rule under 1 % (Bathe 1996, fig. 9.3). ``vehicle_freqs``: the vehicles'
@@ -55,35 +64,35 @@ def default_time_step(models, bridge: ModalBridge, vehicle_freqs=None) -> float:
 class PreparedEvent:
     """A scenario turned into solver input, before integration."""
 
-    scenario: dict
+    scenario: Scenario
     bridge: ModalBridge
-    spans: list | None
-    models: list
+    spans: list[float] | None
+    models: list[VehicleModel]
     problem: Problem
-    time: np.ndarray
-    stations: np.ndarray
+    time: FloatArray
+    stations: FloatArray
     lane_out: int
     method: str
     newmark: NewmarkParameters
-    contact_lane: np.ndarray
-    road: object
+    contact_lane: NDArray[np.int_]
+    road: RoadProfile
 
 
-def prepare(scenario, rng: np.random.Generator | None = None) -> PreparedEvent:
+def prepare(scenario: dict[str, Any] | str | Path, rng: np.random.Generator | None = None) -> PreparedEvent:
     """Read, check and assemble a scenario (everything but the time integration)."""
-    data, base = load_scenario(scenario)
-    vehicles = data["vehicles"]
-    solver = data.get("solver", {})
-    output = data.get("output", {})
-    method = solver.get("method", "coupled")
-    lanes = [int(v.get("lane", 0)) for v in vehicles]
-    lane_out = int(output.get("lane", 0))
+    sc = Scenario.load(scenario)
+    base, vehicles, solver, output = sc.base_dir, sc.vehicles, sc.solver, sc.output
+    method = solver.method
+    lanes = list(sc.lanes)
+    lane_out = output.lane
     n_lanes = max(lanes + [lane_out]) + 1
-    if "modal_file" not in data["bridge"]:
-        checks.check_beam_size(data["bridge"]["spans"], data["bridge"].get("element_length", 0.5))
-        checks.check_beam_plausibility(data["bridge"])
+    if "modal_file" not in sc.bridge:
+        checks.check_beam_size(
+            sc.bridge["spans"], given_or_default(sc.bridge, "element_length", "bridge.element_length")
+        )
+        checks.check_beam_plausibility(sc.bridge)
     try:
-        bridge, spans = build_bridge(data["bridge"], base, n_lanes, output.get("stations"))
+        bridge, spans = build_bridge(sc.bridge, base, n_lanes, output.stations)
     except ScenarioError as exc:
         if exc.key != "vehicles[].lane":
             raise
@@ -91,63 +100,90 @@ def prepare(scenario, rng: np.random.Generator | None = None) -> PreparedEvent:
         key = "output.lane" if lane_out == n_lanes - 1 else f"vehicles[{lanes.index(n_lanes - 1)}].lane"
         raise ScenarioError(key, exc.message) from None
 
-    database = data.get("vehicle_database")
-    if database is not None:
-        database = str((base / database).resolve())
-    models = [build_vehicle(v, f"vehicles[{i}]", database) for i, v in enumerate(vehicles)]
+    models = [build_vehicle(v, f"vehicles[{i}]", sc.vehicle_database) for i, v in enumerate(vehicles)]
     if method == "moving_force":
         models = [as_moving_forces(m) for m in models]
     kin = [kinematics_from_spec(v, f"vehicles[{i}]") for i, v in enumerate(vehicles)]
-    checks.check_vehicle_plausibility(models, [(f"vehicles[{i}]", k, lane)
-                                               for i, (k, lane) in enumerate(zip(kin, lanes))])
+    checks.check_vehicle_plausibility(
+        models, [(f"vehicles[{i}]", k, lane) for i, (k, lane) in enumerate(zip(kin, lanes))]
+    )
     lengths = np.array([m.length for m in models])
 
-    road_spec = dict(data.get("road", {}) or {})
-    approach = float(road_spec.pop("approach_length", 50.0))
+    road_spec = dict(sc.road)
+    approach = sc.approach_length
     enter, leave = bridge.start - approach, bridge.end + approach
-    checks.check_vehicles_apart(models, [(f"vehicles[{i}]", k, lane) for i, (k, lane) in enumerate(zip(kin, lanes))],
-                                enter, leave)
+    checks.check_vehicles_apart(
+        models, [(f"vehicles[{i}]", k, lane) for i, (k, lane) in enumerate(zip(kin, lanes))], enter, leave
+    )
 
     vehicle_freqs = [(f"vehicles[{i}]", checks.vehicle_frequencies(m)) for i, m in enumerate(models)]
-    dt = float(solver["time_step"]) if "time_step" in solver else default_time_step(models, bridge,
-                                                                                    vehicle_freqs)
-    newmark = NewmarkParameters(**solver.get("newmark", {}))
-    checks.check_newmark_stability(newmark.beta, newmark.gamma, dt, *checks.highest_frequency(
-        bridge.frequency, vehicle_freqs))
-    checks.check_time_resolution(dt, float(bridge.frequency[0]), vehicle_freqs, "time_step" in solver)
-    if "duration" in solver:
-        duration = float(solver["duration"])
+    dt = (
+        solver.time_step if solver.time_step is not None else default_time_step(models, bridge, vehicle_freqs)
+    )
+    newmark = NewmarkParameters(solver.newmark_beta, solver.newmark_gamma)
+    checks.check_newmark_stability(
+        newmark.beta, newmark.gamma, dt, *checks.highest_frequency(bridge.frequency, vehicle_freqs)
+    )
+    checks.check_time_resolution(dt, float(bridge.frequency[0]), vehicle_freqs, solver.time_step is not None)
+    if solver.duration is not None:
+        duration = solver.duration
     else:
         t_exit = exit_time(kin, lengths, bridge.start, bridge.end)
         if t_exit is None:
-            far = max(abs(k.position) for k in kin if k.trajectory_time is None) if any(
-                k.trajectory_time is None for k in kin) else 0.0
+            far = (
+                max(abs(k.position) for k in kin if k.trajectory_time is None)
+                if any(k.trajectory_time is None for k in kin)
+                else 0.0
+            )
             if far > 10.0 * bridge.length and far >= 0.5 * approach:
-                raise ScenarioError("road.approach_length",
-                                    f"a vehicle starts {far:g} m from the deck and does not leave it "
-                                    f"within 2 h; approaches of {approach:g} m are far longer than "
-                                    "the deck: shorten them and place the vehicles nearer")
-            raise ScenarioError("solver.duration", "some vehicle never leaves the deck within 2 h "
-                                                   "(stopped, or too slow); give the duration [s]")
-        duration = t_exit + float(solver.get("free_vibration", 0.0))
+                raise ScenarioError(
+                    "road.approach_length",
+                    f"a vehicle starts {far:g} m from the deck and does not leave it "
+                    f"within 2 h; approaches of {approach:g} m are far longer than "
+                    "the deck: shorten them and place the vehicles nearer",
+                )
+            raise ScenarioError(
+                "solver.duration",
+                "some vehicle never leaves the deck within 2 h (stopped, or too slow); give the duration [s]",
+            )
+        duration = t_exit + solver.free_vibration
     n_steps = int(np.ceil(duration / dt - 1e-6)) + 1
     if n_steps > 5_000_000:
         # name the key that makes the run long: a given duration, a long free vibration,
         # long approaches (the crossing), or else the step
-        free = float(solver.get("free_vibration", 0.0))
-        cause = ("solver.duration" if "duration" in solver else
-                 "solver.free_vibration" if free > 0.5 * duration else
-                 "road.approach_length" if approach > 10.0 * bridge.length else "solver.time_step")
-        raise ScenarioError(cause, f"{n_steps} steps of {dt:g} s over {duration:g} s"
-                                   + (f" ({free:g} s of free vibration)" if free else "")
-                                   + "; at most 5 000 000 are simulated: a longer time_step or a "
-                                     "shorter simulated time")
-    n_stations = len(output.get("stations") or spans or [0.0, 0.0])
-    checks.check_event_memory(checks.event_bytes(
-        n_steps, bridge.n_modes, len(models), sum(m.n_contacts for m in models),
-        sum(m.n_dof for m in models), n_stations, bool(output.get("vehicle_response", True))),
-        n_steps, dt, duration)
-    time = dt * np.arange(n_steps)
+        free = solver.free_vibration
+        cause = (
+            "solver.duration"
+            if solver.duration is not None
+            else "solver.free_vibration"
+            if free > 0.5 * duration
+            else "road.approach_length"
+            if approach > 10.0 * bridge.length
+            else "solver.time_step"
+        )
+        raise ScenarioError(
+            cause,
+            f"{n_steps} steps of {dt:g} s over {duration:g} s"
+            + (f" ({free:g} s of free vibration)" if free else "")
+            + "; at most 5 000 000 are simulated: a longer time_step or a "
+            "shorter simulated time",
+        )
+    n_stations = len(output.stations or spans or [0.0, 0.0])
+    checks.check_event_memory(
+        checks.event_bytes(
+            n_steps,
+            bridge.n_modes,
+            len(models),
+            sum(m.n_contacts for m in models),
+            sum(m.n_dof for m in models),
+            n_stations,
+            output.vehicle_response,
+        ),
+        n_steps,
+        dt,
+        duration,
+    )
+    time = cast(FloatArray, dt * np.arange(n_steps))  # a float times integers: float64
 
     xf = np.empty((n_steps, len(models)))
     vf = np.empty_like(xf)
@@ -159,55 +195,72 @@ def prepare(scenario, rng: np.random.Generator | None = None) -> PreparedEvent:
     checks.check_feature_crossing(road_spec.get("features"), [float(np.abs(vf).max(initial=0.0))], dt)
 
     if rng is None:
-        rng = np.random.default_rng(np.random.SeedSequence(int(data.get("seed", 0))))
+        rng = np.random.default_rng(np.random.SeedSequence(sc.seed))
     margin = float(lengths.max()) + _ROAD_MARGIN
-    road = build_road_profile(road_spec, n_lanes, enter - margin, leave + margin, rng,
-                              base_dir=base, key="road")
+    road = build_road_profile(
+        road_spec, n_lanes, enter - margin, leave + margin, rng, base_dir=base, key="road"
+    )
 
-    stations = np.asarray(output.get("stations", _default_stations(bridge, spans)), float)
+    stations = np.asarray(
+        output.stations if output.stations is not None else _default_stations(bridge, spans), float
+    )
     if np.any(stations < bridge.start) or np.any(stations > bridge.end):
-        raise ScenarioError("output.stations",
-                            f"stations must lie on the deck [{bridge.start:g}, {bridge.end:g}] m")
-    bridge.check_stations(stations, output.get("recovery", "mode_acceleration"),
-                          default="stations" not in output)
+        raise ScenarioError(
+            "output.stations", f"stations must lie on the deck [{bridge.start:g}, {bridge.end:g}] m"
+        )
+    bridge.check_stations(stations, output.recovery, default=output.stations is None)
 
     con_ptr = np.concatenate([[0], np.cumsum([m.n_contacts for m in models])]).astype(np.int64)
     dof_ptr = np.concatenate([[0], np.cumsum([m.n_dof for m in models])]).astype(np.int64)
     contact_lane = np.repeat(lanes, [m.n_contacts for m in models])
     problem = Problem(
-        time_step=dt, n_steps=n_steps, grid_x=bridge.x,
+        time_step=dt,
+        n_steps=n_steps,
+        grid_x=bridge.x,
         mode_shape=np.ascontiguousarray(bridge.mode_shape),
         mode_slope=np.ascontiguousarray(bridge.mode_slope),
-        omega=bridge.circular_frequency, zeta=np.asarray(bridge.damping_ratio, float),
-        road_x0=float(road.x[0]), road_dx=float(road.dx),
+        omega=bridge.circular_frequency,
+        zeta=np.asarray(bridge.damping_ratio, float),
+        road_x0=float(road.x[0]),
+        road_dx=float(road.dx),
         road_elevation=np.ascontiguousarray(road.elevation),
-        lane=np.asarray(lanes, dtype=np.int64), front_position=xf, front_velocity=vf,
-        direction=direction, active=active, dof_ptr=dof_ptr, con_ptr=con_ptr,
+        lane=np.asarray(lanes, dtype=np.int64),
+        front_position=xf,
+        front_velocity=vf,
+        direction=direction,
+        active=active,
+        dof_ptr=dof_ptr,
+        con_ptr=con_ptr,
         contact_offset=np.concatenate([m.contact_offset for m in models]),
         contact_stiffness=np.concatenate([m.contact_stiffness for m in models]),
         contact_damping=np.concatenate([m.contact_damping for m in models]),
         static_force=np.concatenate([m.static_contact_force for m in models]),
     )
-    return PreparedEvent(data, bridge, spans, models, problem, time, stations, lane_out,
-                         method, newmark, contact_lane, road)
+    return PreparedEvent(
+        sc, bridge, spans, models, problem, time, stations, lane_out, method, newmark, contact_lane, road
+    )
 
 
-def _default_stations(bridge: ModalBridge, spans):
+def _default_stations(bridge: ModalBridge, spans: Sequence[float] | None) -> FloatArray:
     """Each span's midpoint [m]; an imported model must say where its supports are (file
     attribute, or stations where every mode vanishes), else the stations are required: the
     deck midpoint of a two-span deck is the pier, where the displacement DAF is 0/0."""
     if spans:
         edges = np.concatenate([[0.0], np.cumsum(spans)])
-        return 0.5 * (edges[:-1] + edges[1:])
+        midpoints_of_spans: FloatArray = 0.5 * (edges[:-1] + edges[1:])
+        return midpoints_of_spans
     midpoints = bridge.span_midpoints()
     if midpoints is None:
-        raise ScenarioError("output.stations", "required for this modal model: it does not say "
-                            "where its supports are (no supports_m attribute, and no stations "
-                            "where every mode vanishes), so the spans' midpoints are unknown")
+        raise ScenarioError(
+            "output.stations",
+            "required for this modal model: it does not say "
+            "where its supports are (no supports_m attribute, and no stations "
+            "where every mode vanishes), so the spans' midpoints are unknown",
+        )
     return midpoints
 
 
-def simulate(scenario, rng: np.random.Generator | None = None) -> xr.Dataset:
+def simulate(scenario: dict[str, Any] | str | Path, rng: np.random.Generator | None = None) -> xr.Dataset:
     """Simulate one traffic event.
 
     Parameters
@@ -224,35 +277,52 @@ def simulate(scenario, rng: np.random.Generator | None = None) -> xr.Dataset:
         contact forces and vehicle responses; units and sign conventions in ``attrs``.
     """
     event = prepare(scenario, rng)
-    solver = event.scenario.get("solver", {})
-    output = event.scenario.get("output", {})
-    store = bool(output.get("vehicle_response", True))
-    result = SOLVERS[event.method](
-        event.problem, event.models, newmark=event.newmark, store_vehicle=store,
-        tolerance=solver.get("tolerance", 1e-5), max_iterations=solver.get("max_iterations", 100))
+    solver = event.scenario.solver
+    solve: Callable[..., SolverResult] = SOLVERS[event.method]
+    result = solve(
+        event.problem,
+        event.models,
+        newmark=event.newmark,
+        store_vehicle=event.scenario.output.vehicle_response,
+        tolerance=solver.tolerance,
+        max_iterations=solver.max_iterations,
+    )
     ds = to_dataset(event, result)
     if event.method == "iterative":
-        cap = int(solver.get("max_iterations", 100))
+        cap = int(solver.max_iterations)
+        assert result.converged is not None  # the solvers always set it (all true but here)
         stopped = int(np.count_nonzero(~result.converged))
         ds.attrs["steps_not_converged"] = stopped
-        ds["converged"] = ("time", result.converged,
-                           {"long_name": "whether the step met the iterative method's tolerance"})
+        ds["converged"] = (
+            "time",
+            result.converged,
+            {"long_name": "whether the step met the iterative method's tolerance"},
+        )
         if stopped:
-            warn_input("solver.max_iterations",
-                       f"{stopped} of {result.iterations.size} steps stopped at {cap} iterations "
-                       f"without meeting the tolerance of {solver.get('tolerance', 1e-5):g} m "
-                       "(the 'converged' variable says which); a larger max_iterations or "
-                       "tolerance, or method: coupled, which needs no iteration")
+            warn_input(
+                "solver.max_iterations",
+                f"{stopped} of {result.iterations.size} steps stopped at {cap} iterations "
+                f"without meeting the tolerance of {solver.tolerance:g} m "
+                "(the 'converged' variable says which); a larger max_iterations or "
+                "tolerance, or method: coupled, which needs no iteration",
+            )
     return ds
 
 
-def to_dataset(event: PreparedEvent, result) -> xr.Dataset:
+def to_dataset(event: PreparedEvent, result: SolverResult) -> xr.Dataset:
     """Label a solver result as the documented output Dataset."""
     p = event.problem
     positions = contact_positions(p.front_position, p.direction, p.contact_offset, p.con_ptr)
-    resp = bridge_responses(event.bridge, result, event.stations, event.lane_out, positions,
-                            event.contact_lane, p.static_force,
-                            method=event.scenario.get("output", {}).get("recovery", "mode_acceleration"))
+    resp = bridge_responses(
+        event.bridge,
+        result,
+        event.stations,
+        event.lane_out,
+        positions,
+        event.contact_lane,
+        p.static_force,
+        method=event.scenario.output.recovery,
+    )
     n_v = len(event.models)
     n_ax = max(m.n_contacts for m in event.models)
     n_dof = max([m.n_dof for m in event.models] + [0])
@@ -261,13 +331,13 @@ def to_dataset(event: PreparedEvent, result) -> xr.Dataset:
     static = np.full((n_v, n_ax), np.nan)
     for i in range(n_v):
         c0, c1 = p.con_ptr[i], p.con_ptr[i + 1]
-        force[:, i, :c1 - c0] = result.contact_force[:, c0:c1]
-        pos[:, i, :c1 - c0] = positions[:, c0:c1]
-        static[i, :c1 - c0] = p.static_force[c0:c1]
+        force[:, i, : c1 - c0] = result.contact_force[:, c0:c1]
+        pos[:, i, : c1 - c0] = positions[:, c0:c1]
+        static[i, : c1 - c0] = p.static_force[c0:c1]
     loss = np.any(force <= 0, axis=0)
 
     time = event.time
-    coords = {
+    coords: dict[str, tuple[Any, ...]] = {
         "time": ("time", time, {"units": "s"}),
         "station": ("station", event.stations, {"units": "m", "long_name": "x along the deck"}),
         "vehicle": ("vehicle", np.arange(n_v)),
@@ -276,22 +346,70 @@ def to_dataset(event: PreparedEvent, result) -> xr.Dataset:
     }
     dims_ts = ("time", "station")
     daf, daf_notes = _dafs(event, resp)
-    data = {
-        "displacement": (dims_ts, resp["displacement"], _attrs("m", "vertical deck displacement, upward positive")),
+    data: dict[str, tuple[Any, ...]] = {
+        "displacement": (
+            dims_ts,
+            resp["displacement"],
+            _attrs("m", "vertical deck displacement, upward positive"),
+        ),
         "velocity": (dims_ts, resp["velocity"], _attrs("m s-1", "vertical deck velocity, upward positive")),
-        "acceleration": (dims_ts, resp["acceleration"], _attrs("m s-2", "vertical deck acceleration, upward positive")),
-        "bending_moment": (dims_ts, resp["bending_moment"], _attrs("N m", "bending moment, sagging positive")),
-        "static_displacement": (dims_ts, resp["static_displacement"], _attrs("m", "static displacement under the static axle loads at the same positions")),
-        "static_bending_moment": (dims_ts, resp["static_bending_moment"], _attrs("N m", "static bending moment under the static axle loads")),
-        "daf_displacement": (("station",), daf["displacement"], _attrs("1", "max|dynamic| / max|static| displacement", daf_notes["displacement"])),
-        "daf_bending_moment": (("station",), daf["bending_moment"], _attrs("1", "max|dynamic| / max|static| bending moment", daf_notes["bending_moment"])),
-        "contact_force": (("time", "vehicle", "axle"), force, _attrs("N", "tyre contact force, compression positive; NaN while the vehicle is not simulated")),
+        "acceleration": (
+            dims_ts,
+            resp["acceleration"],
+            _attrs("m s-2", "vertical deck acceleration, upward positive"),
+        ),
+        "bending_moment": (
+            dims_ts,
+            resp["bending_moment"],
+            _attrs("N m", "bending moment, sagging positive"),
+        ),
+        "static_displacement": (
+            dims_ts,
+            resp["static_displacement"],
+            _attrs("m", "static displacement under the static axle loads at the same positions"),
+        ),
+        "static_bending_moment": (
+            dims_ts,
+            resp["static_bending_moment"],
+            _attrs("N m", "static bending moment under the static axle loads"),
+        ),
+        "daf_displacement": (
+            ("station",),
+            daf["displacement"],
+            _attrs("1", "max|dynamic| / max|static| displacement", daf_notes["displacement"]),
+        ),
+        "daf_bending_moment": (
+            ("station",),
+            daf["bending_moment"],
+            _attrs("1", "max|dynamic| / max|static| bending moment", daf_notes["bending_moment"]),
+        ),
+        "contact_force": (
+            ("time", "vehicle", "axle"),
+            force,
+            _attrs("N", "tyre contact force, compression positive; NaN while the vehicle is not simulated"),
+        ),
         "contact_position": (("time", "vehicle", "axle"), pos, _attrs("m", "x of the tyre contact")),
         "static_axle_load": (("vehicle", "axle"), static, _attrs("N", "static contact force W")),
-        "contact_loss": (("vehicle", "axle"), loss, _attrs("1", "true if the contact force fell to zero or below at some step (wheel would lift off; the linear model keeps it attached)")),
+        "contact_loss": (
+            ("vehicle", "axle"),
+            loss,
+            _attrs(
+                "1",
+                "true if the contact force fell to zero or below at some step (wheel would lift off; "
+                "the linear model keeps it attached)",
+            ),
+        ),
         "mode_frequency": (("mode",), event.bridge.frequency, _attrs("Hz", "natural frequency")),
-        "modal_coordinate": (("time", "mode"), result.q, _attrs("kg1/2 m", "generalised coordinate of the mass-normalised mode")),
-        "iterations": (("time",), result.iterations, _attrs("1", "iterations per time step (1 for non-iterative methods)")),
+        "modal_coordinate": (
+            ("time", "mode"),
+            result.q,
+            _attrs("kg1/2 m", "generalised coordinate of the mass-normalised mode"),
+        ),
+        "iterations": (
+            ("time",),
+            result.iterations,
+            _attrs("1", "iterations per time step (1 for non-iterative methods)"),
+        ),
         "vehicle_lane": (("vehicle",), p.lane, _attrs("1", "lane index")),
         "vehicle_model": (("vehicle",), np.array([m.name for m in event.models], dtype=object), {}),
         "front_axle_position": (("time", "vehicle"), p.front_position, _attrs("m", "x of the front axle")),
@@ -301,10 +419,10 @@ def to_dataset(event: PreparedEvent, result) -> xr.Dataset:
         labels = np.full((n_v, n_dof), "", dtype=object)
         for i, m in enumerate(event.models):
             d0, d1 = p.dof_ptr[i], p.dof_ptr[i + 1]
-            zz[0, :, i, :d1 - d0] = result.z[:, d0:d1]
-            zz[1, :, i, :d1 - d0] = result.z_velocity[:, d0:d1]
-            zz[2, :, i, :d1 - d0] = result.z_acceleration[:, d0:d1]
-            labels[i, :d1 - d0] = m.dof_labels
+            zz[0, :, i, : d1 - d0] = result.z[:, d0:d1]
+            zz[1, :, i, : d1 - d0] = result.z_velocity[:, d0:d1]
+            zz[2, :, i, : d1 - d0] = result.z_acceleration[:, d0:d1]
+            labels[i, : d1 - d0] = m.dof_labels
         coords["dof"] = ("dof", np.arange(n_dof))
         coords["dof_label"] = (("vehicle", "dof"), labels.astype(str))
         note = "from static equilibrium, bounce/hop [m] upward, pitch [rad] nose-up; NaN while not simulated"
@@ -312,27 +430,30 @@ def to_dataset(event: PreparedEvent, result) -> xr.Dataset:
         data["vehicle_velocity"] = (("time", "vehicle", "dof"), zz[1], _attrs("m s-1 or rad s-1", note))
         data["vehicle_acceleration"] = (("time", "vehicle", "dof"), zz[2], _attrs("m s-2 or rad s-2", note))
     ds = xr.Dataset(data, coords=coords)
-    ds.attrs.update({
-        "title": "bridgevbi single-event simulation",
-        "bridgevbi_version": __version__,
-        "method": event.method,
-        "time_step_s": p.time_step,
-        "newmark_beta": event.newmark.beta,
-        "newmark_gamma": event.newmark.gamma,
-        "n_modes": event.bridge.n_modes,
-        "recovery_displacement": resp["recovery"]["displacement"],
-        "recovery_bending_moment": resp["recovery"]["bending_moment"],
-        "solver_wall_time_s": result.wall_time,
-        "deck_start": event.bridge.start,
-        "deck_end": event.bridge.end,
-        "sign_convention": "vertical displacement, velocity, acceleration positive upward; "
-                           "bending moment sagging positive; contact force compression positive",
-        "scenario": json.dumps(event.scenario, default=str),
-    })
+    ds.attrs.update(
+        {
+            "title": "bridgevbi single-event simulation",
+            "bridgevbi_version": __version__,
+            "method": event.method,
+            "time_step_s": p.time_step,
+            "newmark_beta": event.newmark.beta,
+            "newmark_gamma": event.newmark.gamma,
+            "n_modes": event.bridge.n_modes,
+            "recovery_displacement": resp["recovery"]["displacement"],
+            "recovery_bending_moment": resp["recovery"]["bending_moment"],
+            "solver_wall_time_s": result.wall_time,
+            "deck_start": event.bridge.start,
+            "deck_end": event.bridge.end,
+            "sign_convention": "vertical displacement, velocity, acceleration positive upward; "
+            "bending moment sagging positive; contact force compression positive",
+            # the scenario as the user gave it, not with the schema's defaults filled in
+            "scenario": json.dumps(event.scenario.given, default=str),
+        }
+    )
     return ds
 
 
-def _dafs(event: PreparedEvent, resp: dict) -> tuple[dict, dict]:
+def _dafs(event: PreparedEvent, resp: Mapping[str, Any]) -> tuple[dict[str, FloatArray], dict[str, str]]:
     """The DAFs per response and a note on the stations where there is none.
 
     Static scales: W·L for moment, W·max φ₁²/ω₁² for displacement, with W the total static
@@ -341,9 +462,12 @@ def _dafs(event: PreparedEvent, resp: dict) -> tuple[dict, dict]:
     ``note`` attribute."""
     weight = float(np.sum(event.problem.static_force))
     phi1 = float(np.max(np.abs(event.bridge.mode_shape[..., 0])))
-    scales = {"displacement": weight * phi1 ** 2 / float(event.bridge.circular_frequency[0]) ** 2,
-              "bending_moment": weight * event.bridge.length}
-    daf, notes = {}, {}
+    scales = {
+        "displacement": weight * phi1**2 / float(event.bridge.circular_frequency[0]) ** 2,
+        "bending_moment": weight * event.bridge.length,
+    }
+    daf: dict[str, FloatArray] = {}
+    notes: dict[str, str] = {}
     for response, scale in scales.items():
         daf[response], negligible = dynamic_amplification(resp[response], resp[f"static_{response}"], scale)
         if np.all(np.isnan(resp[response])):
@@ -352,14 +476,19 @@ def _dafs(event: PreparedEvent, resp: dict) -> tuple[dict, dict]:
             notes[response] = f"NaN: the {response.replace('_', ' ')} is not available from this modal model"
             continue
         stations = event.stations[negligible]
-        notes[response] = "" if not stations.size else (
-            f"NaN at {', '.join(f'{x:g}' for x in stations)} m: the static peak there is negligible "
-            f"(below {NEGLIGIBLE_STATIC:g} of the event's static scale, e.g. at a support), so "
-            "max|dynamic| / max|static| would be a ratio of round-off")
+        notes[response] = (
+            ""
+            if not stations.size
+            else (
+                f"NaN at {', '.join(f'{x:g}' for x in stations)} m: the static peak there is negligible "
+                f"(below {NEGLIGIBLE_STATIC:g} of the event's static scale, e.g. at a support), so "
+                "max|dynamic| / max|static| would be a ratio of round-off"
+            )
+        )
         if stations.size:
             warn_input("output.stations", f"no {response.replace('_', ' ')} DAF: {notes[response]}")
     return daf, notes
 
 
-def _attrs(units, long_name, note=""):
+def _attrs(units: str, long_name: str, note: str = "") -> dict[str, str]:
     return {"units": units, "long_name": long_name, **({"note": note} if note else {})}

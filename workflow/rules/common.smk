@@ -26,7 +26,8 @@ except ScenarioError as exc:
 validate(config, schema="../schemas/config.schema.yaml", set_default=True)
 
 STUDY = config["study"]
-RESULTS = f"results/{STUDY}"
+RESULTS_DIR = config["results_dir"]
+RESULTS = f"{RESULTS_DIR}/{STUDY}"
 BRIDGES = {b["name"]: b for b in config["bridges"]}
 TRAFFIC = {t["name"]: t for t in config["traffic"]}
 

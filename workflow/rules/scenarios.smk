@@ -2,11 +2,11 @@ rule simulate_event:
     input:
         scenario=scenario_file,
     output:
-        event="results/events/{scenario}.nc",
+        event=f"{RESULTS_DIR}/events/{{scenario}}.nc",
     conda:
         "../envs/bridgevbi.yaml"
     log:
-        "results/logs/simulate_event/{scenario}.log",
+        f"{RESULTS_DIR}/logs/simulate_event/{{scenario}}.log",
     threads: 1
     script:
         "../scripts/simulate_event.py"

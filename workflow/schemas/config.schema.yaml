@@ -10,7 +10,12 @@ properties:
     type: string
     pattern: "^[A-Za-z0-9_.-]+$"
     default: default
-    description: Name of the study; its results are written under results/<study>/.
+    description: Name of the study; its results are written under <results_dir>/<study>/.
+  results_dir:
+    type: string
+    minLength: 1
+    default: results
+    description: Folder (relative to the checkout, or absolute) that holds every study's results folder and the single-event outputs (<results_dir>/events/).
   seed:
     type: integer
     minimum: 0
@@ -65,7 +70,7 @@ properties:
     minItems: 1
     description: >-
       Traffic streams; each is either a Monte Carlo sampler configuration
-      (src/bridgevbi/schemas/traffic.schema.json) or a weigh-in-motion CSV (wim; columns in
+      (src/bridgevbi/config/schemas/traffic.schema.json) or a weigh-in-motion CSV (wim; columns in
       bridgevbi.traffic.wim). An entry with neither is the sampler's default stream.
     items:
       type: object

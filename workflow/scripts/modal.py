@@ -5,7 +5,7 @@ import logging
 
 from bridgevbi.study.pipeline import modal_stage, stage_errors
 
-logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(asctime)s %(message)s")  # noqa: F821
-with stage_errors(snakemake.log[0]):  # noqa: F821
-    path = modal_stage(json.loads(snakemake.params.bridge), snakemake.output[0])  # noqa: F821
+logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(asctime)s %(message)s")
+with stage_errors(snakemake.log[0]):
+    path = modal_stage(json.loads(snakemake.params.bridge), snakemake.output[0])
 logging.info("wrote %s", path)

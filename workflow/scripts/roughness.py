@@ -5,9 +5,13 @@ import logging
 
 from bridgevbi.study.pipeline import roughness_stage, stage_errors
 
-logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(asctime)s %(message)s")  # noqa: F821
-with stage_errors(snakemake.log[0]):  # noqa: F821
-    roughness_stage(json.loads(snakemake.params.config), snakemake.wildcards.bridge,  # noqa: F821
-                    snakemake.input.modal, snakemake.output[0],  # noqa: F821
-                    summaries=list(snakemake.input.summaries))  # noqa: F821
-logging.info("wrote %s", snakemake.output[0])  # noqa: F821
+logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(asctime)s %(message)s")
+with stage_errors(snakemake.log[0]):
+    roughness_stage(
+        json.loads(snakemake.params.config),
+        snakemake.wildcards.bridge,
+        snakemake.input.modal,
+        snakemake.output[0],
+        summaries=list(snakemake.input.summaries),
+    )
+logging.info("wrote %s", snakemake.output[0])

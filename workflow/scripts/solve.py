@@ -8,10 +8,17 @@ import json
 from bridgevbi.study.pipeline import solve_stage, stage_errors
 
 if __name__ == "__main__":
-    with stage_errors(snakemake.log[0]):  # noqa: F821
-        solve_stage(snakemake.input.design, snakemake.output.samples, snakemake.output.histories,  # noqa: F821
-                    snakemake.params.chunk_dir, snakemake.params.seed,  # noqa: F821
-                    n_workers=snakemake.threads, scheduler_address=snakemake.params.scheduler_address,  # noqa: F821
-                    chunk_size=snakemake.params.chunk_size, log=snakemake.log[0],  # noqa: F821
-                    config=json.loads(snakemake.params.config),  # noqa: F821
-                    timing_output=snakemake.output.timing)  # noqa: F821
+    with stage_errors(snakemake.log[0]):
+        solve_stage(
+            snakemake.input.design,
+            snakemake.output.samples,
+            snakemake.output.histories,
+            snakemake.params.chunk_dir,
+            snakemake.params.seed,
+            n_workers=snakemake.threads,
+            scheduler_address=snakemake.params.scheduler_address,
+            chunk_size=snakemake.params.chunk_size,
+            log=snakemake.log[0],
+            config=json.loads(snakemake.params.config),
+            timing_output=snakemake.output.timing,
+        )

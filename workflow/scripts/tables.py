@@ -4,9 +4,12 @@ import logging
 
 from bridgevbi.study.pipeline import stage_errors, tables_stage
 
-logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(asctime)s %(message)s")  # noqa: F821
-with stage_errors(snakemake.log[0]):  # noqa: F821
-    tables_stage(snakemake.input.samples, dict(zip(snakemake.params.bridges, snakemake.input.modal)),  # noqa: F821
-                 snakemake.params.stems,  # noqa: F821
-                 heavy_event_quantile=snakemake.params.heavy_event_quantile)  # noqa: F821
-logging.info("wrote %s", ", ".join(snakemake.output))  # noqa: F821
+logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(asctime)s %(message)s")
+with stage_errors(snakemake.log[0]):
+    tables_stage(
+        snakemake.input.samples,
+        dict(zip(snakemake.params.bridges, snakemake.input.modal)),
+        snakemake.params.stems,
+        heavy_event_quantile=snakemake.params.heavy_event_quantile,
+    )
+logging.info("wrote %s", ", ".join(snakemake.output))

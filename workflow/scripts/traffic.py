@@ -6,9 +6,15 @@ import logging
 
 from bridgevbi.study.pipeline import stage_errors, traffic_stage
 
-logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(asctime)s %(message)s")  # noqa: F821
-with stage_errors(snakemake.log[0]):  # noqa: F821
-    path = traffic_stage(json.loads(snakemake.params.sampler), snakemake.params.seed, snakemake.params.index,  # noqa: F821
-                         snakemake.params.n_streams, snakemake.output[0],  # noqa: F821
-                         wim=json.loads(snakemake.params.wim), stream=snakemake.wildcards.traffic)  # noqa: F821
+logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(asctime)s %(message)s")
+with stage_errors(snakemake.log[0]):
+    path = traffic_stage(
+        json.loads(snakemake.params.sampler),
+        snakemake.params.seed,
+        snakemake.params.index,
+        snakemake.params.n_streams,
+        snakemake.output[0],
+        wim=json.loads(snakemake.params.wim),
+        stream=snakemake.wildcards.traffic,
+    )
 logging.info("wrote %s", path)

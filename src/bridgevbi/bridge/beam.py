@@ -29,30 +29,28 @@ elements, measured).
 
 from __future__ import annotations
 
+import itertools
+from collections.abc import Iterable
+from typing import TypedDict
+
 import numpy as np
 import scipy.linalg
+from numpy.typing import ArrayLike
 
-from bridgevbi.bridge.modal import ModalBridge
+from bridgevbi.bridge.modal import FloatArray, IntArray, ModalBridge
 from bridgevbi.errors import ScenarioError, warn_input
-
-
-def _per_span(value, n_spans: int, key: str) -> np.ndarray:
-    arr = np.atleast_1d(np.asarray(value, dtype=float))
-    if arr.size == 1:
-        arr = np.repeat(arr, n_spans)
-    if arr.size != n_spans:
-        raise ScenarioError(key, f"expected one value or one per span ({n_spans}), got {arr.size}")
-    if not np.all(np.isfinite(arr)) or np.any(arr <= 0):
-        raise ScenarioError(key, f"expected positive finite numbers, got {arr.tolist()}")
-    return arr
-
+from bridgevbi.validate import numbers
 
 #: Stations closer than this to a node [m] are that node.
 _NODE_TOLERANCE = 1e-6
 
 
-def beam_mesh(spans, element_length: float = 0.5, min_elements_per_span: int = 24,
-              stations=()):
+def beam_mesh(
+    spans: Iterable[float],
+    element_length: float = 0.5,
+    min_elements_per_span: int = 24,
+    stations: ArrayLike = (),
+) -> tuple[FloatArray, IntArray, IntArray]:
     """Node coordinates and the span index of each element.
 
     Each span gets a multiple of 8 elements (at least ``min_elements_per_span`` and at
@@ -72,15 +70,14 @@ def beam_mesh(spans, element_length: float = 0.5, min_elements_per_span: int = 2
     """
     stations = np.sort(np.atleast_1d(np.asarray(stations, dtype=float)))
     nodes = [0.0]
-    element_span = []
+    element_span: list[int] = []
     supports = [0]
     start = 0.0
     for i, length in enumerate(spans):
         n_el = max(min_elements_per_span, int(np.ceil(length / element_length)))
         n_el = int(8 * np.ceil(n_el / 8))
         h = length / n_el
-        inner = stations[(stations > start + _NODE_TOLERANCE)
-                         & (stations < start + length - _NODE_TOLERANCE)]
+        inner = stations[(stations > start + _NODE_TOLERANCE) & (stations < start + length - _NODE_TOLERANCE)]
         cuts = [0.0]
         for st in inner - start:
             if st - cuts[-1] > _NODE_TOLERANCE:
@@ -89,12 +86,14 @@ def beam_mesh(spans, element_length: float = 0.5, min_elements_per_span: int = 2
         gaps = np.diff(cuts)
         if np.any(gaps < h / 8):
             k = int(np.argmin(gaps))
-            raise ScenarioError("output.stations",
-                                f"stations or supports at {start + cuts[k]:g} and "
-                                f"{start + cuts[k + 1]:g} m are {gaps[k]:.3g} m apart; on the "
-                                f"built-in beam they must coincide or be at least {h / 8:.3g} m "
-                                "(an eighth of an element) apart")
-        for a, b in zip(cuts[:-1], cuts[1:]):
+            raise ScenarioError(
+                "output.stations",
+                f"stations or supports at {start + cuts[k]:g} and "
+                f"{start + cuts[k + 1]:g} m are {gaps[k]:.3g} m apart; on the "
+                f"built-in beam they must coincide or be at least {h / 8:.3g} m "
+                "(an eighth of an element) apart",
+            )
+        for a, b in itertools.pairwise(cuts):
             # the 1e-9 keeps a piece of exactly k basic elements at k elements
             n = max(1, int(np.ceil((b - a) / h - 1e-9)))
             xs = start + a + (b - a) * np.arange(1, n + 1) / n
@@ -106,44 +105,91 @@ def beam_mesh(spans, element_length: float = 0.5, min_elements_per_span: int = 2
     return np.asarray(nodes), np.asarray(element_span), np.asarray(supports)
 
 
-def _element_matrices(h: float, ei: float, m: float):
-    k = ei / h**3 * np.array(
-        [[12, 6 * h, -12, 6 * h],
-         [6 * h, 4 * h**2, -6 * h, 2 * h**2],
-         [-12, -6 * h, 12, -6 * h],
-         [6 * h, 2 * h**2, -6 * h, 4 * h**2]]
+def _element_matrices(h: float, ei: float, m: float) -> tuple[FloatArray, FloatArray]:
+    k = (
+        ei
+        / h**3
+        * np.array(
+            [
+                [12, 6 * h, -12, 6 * h],
+                [6 * h, 4 * h**2, -6 * h, 2 * h**2],
+                [-12, -6 * h, 12, -6 * h],
+                [6 * h, 2 * h**2, -6 * h, 4 * h**2],
+            ]
+        )
     )
-    mass = m * h / 420.0 * np.array(
-        [[156, 22 * h, 54, -13 * h],
-         [22 * h, 4 * h**2, 13 * h, -3 * h**2],
-         [54, 13 * h, 156, -22 * h],
-         [-13 * h, -3 * h**2, -22 * h, 4 * h**2]]
+    mass = (
+        m
+        * h
+        / 420.0
+        * np.array(
+            [
+                [156, 22 * h, 54, -13 * h],
+                [22 * h, 4 * h**2, 13 * h, -3 * h**2],
+                [54, 13 * h, 156, -22 * h],
+                [-13 * h, -3 * h**2, -22 * h, 4 * h**2],
+            ]
+        )
     )
     return k, mass
 
 
-def _curvature_rows(h: float):
+def _curvature_rows(h: float) -> tuple[FloatArray, FloatArray]:
     """Rows B giving w'' at the element's start and end from (w1, θ1, w2, θ2)."""
     start = np.array([-6.0, -4.0 * h, 6.0, -2.0 * h]) / h**2
     end = np.array([6.0, 2.0 * h, -6.0, 4.0 * h]) / h**2
     return start, end
 
 
-def assemble_beam(spans, flexural_rigidity, mass_per_length, element_length=0.5, stations=()):
+class BeamMatrices(TypedDict):
+    """The assembled beam of :func:`assemble_beam`."""
+
+    nodes: FloatArray  # (n_nodes,) [m]
+    K: FloatArray  # (n_dof, n_dof) [N/m, N, N m], full, before supports
+    M: FloatArray  # (n_dof, n_dof) [kg, kg m, kg m²], full, before supports
+    free: IntArray  # indices of the unrestrained DOFs
+    element_span: IntArray  # (n_elements,) span of each element
+    ei: FloatArray  # (n_elements,) EI [N m²]
+    h: FloatArray  # (n_elements,) element lengths [m]
+    supports: FloatArray  # x of the supports [m], deck ends included
+    mass_per_span: FloatArray  # (n_spans,) [kg/m]
+
+
+def assemble_beam(
+    spans: ArrayLike,
+    flexural_rigidity: ArrayLike,
+    mass_per_length: ArrayLike,
+    element_length: float = 0.5,
+    stations: ArrayLike = (),
+) -> BeamMatrices:
     """Global stiffness and mass matrices of the beam and the free DOFs.
 
     DOF 2i is the upward displacement of node i [m], DOF 2i+1 its rotation dw/dx [rad].
 
     Returns
     -------
-    dict with ``nodes``, ``K``, ``M`` (full, before supports), ``free`` (indices of
-    unrestrained DOFs), ``element_span``, ``ei`` (per element), ``h`` (per element).
+    BeamMatrices
+        A dict with ``nodes``, ``K``, ``M`` (full, before supports), ``free`` (indices of
+        unrestrained DOFs), ``element_span``, ``ei`` (per element), ``h`` (per element),
+        ``supports`` [m] and ``mass_per_span`` [kg/m].
     """
-    spans = np.atleast_1d(np.asarray(spans, dtype=float))
-    if spans.ndim != 1 or spans.size == 0 or not np.all(np.isfinite(spans)) or np.any(spans <= 0):
-        raise ScenarioError("bridge.spans", f"expected a list of positive span lengths [m], got {spans.tolist()}")
-    ei_span = _per_span(flexural_rigidity, spans.size, "bridge.flexural_rigidity")
-    m_span = _per_span(mass_per_length, spans.size, "bridge.mass_per_length")
+    spans = numbers(spans, "bridge.spans", "span lengths [m]", positive=True)
+    ei_span = numbers(
+        flexural_rigidity,
+        "bridge.flexural_rigidity",
+        "flexural rigidities [N m²]",
+        count=spans.size,
+        per="span",
+        positive=True,
+    )
+    m_span = numbers(
+        mass_per_length,
+        "bridge.mass_per_length",
+        "masses per length [kg/m]",
+        count=spans.size,
+        per="span",
+        positive=True,
+    )
     nodes, element_span, supports = beam_mesh(spans, element_length, stations=stations)
     n_dof = 2 * nodes.size
     K = np.zeros((n_dof, n_dof))
@@ -169,29 +215,31 @@ def assemble_beam(spans, flexural_rigidity, mass_per_length, element_length=0.5,
     }
 
 
-def _nodal_curvature_operator(nodes, h_el, ei_el, n_dof):
+def _nodal_curvature_operator(
+    nodes: FloatArray, h_el: FloatArray, ei_el: FloatArray, n_dof: int
+) -> FloatArray:
     """Matrix C (n_nodes, n_dof) with C @ u = EI w'' at the nodes (average of both sides)."""
     n_nodes = nodes.size
     C = np.zeros((n_nodes, n_dof))
     count = np.zeros(n_nodes)
     for e, h in enumerate(h_el):
         b0, b1 = _curvature_rows(h)
-        C[e, 2 * e:2 * e + 4] += ei_el[e] * b0
-        C[e + 1, 2 * e:2 * e + 4] += ei_el[e] * b1
+        C[e, 2 * e : 2 * e + 4] += ei_el[e] * b0
+        C[e + 1, 2 * e : 2 * e + 4] += ei_el[e] * b1
         count[e] += 1
         count[e + 1] += 1
     return C / count[:, None]
 
 
 def beam_modal_model(
-    spans,
-    flexural_rigidity,
-    mass_per_length,
+    spans: ArrayLike,
+    flexural_rigidity: ArrayLike,
+    mass_per_length: ArrayLike,
     n_modes: int = 10,
-    damping_ratio=0.0,
+    damping_ratio: ArrayLike = 0.0,
     element_length: float = 0.5,
     influence_lines: bool = True,
-    stations=(),
+    stations: ArrayLike = (),
 ) -> ModalBridge:
     """Modal model of a continuous Euler–Bernoulli beam.
 
@@ -245,17 +293,22 @@ def beam_modal_model(
     if zeta.size == 1:
         zeta = np.repeat(zeta, n_modes)
     elif zeta.size < n_modes:
-        raise ScenarioError("bridge.damping_ratio",
-                            f"expected one value or at least one per mode ({n_modes}), got {zeta.size}")
+        raise ScenarioError(
+            "bridge.damping_ratio",
+            f"expected one value or at least one per mode ({n_modes}), got {zeta.size}",
+        )
     elif zeta.size > n_modes:
-        warn_input("bridge.damping_ratio", f"{zeta.size} ratios for {n_modes} modes: the last "
-                                           f"{zeta.size - n_modes} are not used")
+        warn_input(
+            "bridge.damping_ratio",
+            f"{zeta.size} ratios for {n_modes} modes: the last {zeta.size - n_modes} are not used",
+        )
     zeta = zeta[:n_modes]
     if not np.all(np.isfinite(zeta)) or np.any(zeta < 0) or np.any(zeta >= 1):
         raise ScenarioError("bridge.damping_ratio", "expected ratios in [0, 1)")
 
-    influence, slope = {}, {}
-    station = None
+    influence: dict[str, FloatArray] = {}
+    slope: dict[str, FloatArray] = {}
+    station: FloatArray | None = None
     if influence_lines:
         # Flexibility of the restrained structure; column j of G[:, w_j] is the deflected
         # shape under a unit *upward* force at node j, hence the minus signs below.

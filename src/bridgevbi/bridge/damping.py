@@ -7,14 +7,18 @@ Damping is modal (ζ_n per mode) or Rayleigh, C = a0 M + a1 K, which gives
 
 from __future__ import annotations
 
-import numpy as np
+from collections.abc import Mapping
+from typing import Any
 
-from bridgevbi.bridge.modal import ModalBridge
+import numpy as np
+from numpy.typing import ArrayLike
+
+from bridgevbi.bridge.modal import FloatArray, ModalBridge
 from bridgevbi.errors import ScenarioError
 
 
 # -- damping ------------------------------------------------------------------------------
-def rayleigh_coefficients(spec, key: str = "bridge.rayleigh_damping") -> tuple[float, float]:
+def rayleigh_coefficients(spec: object, key: str = "bridge.rayleigh_damping") -> tuple[float, float]:
     """a0 [1/s] and a1 [s] of Rayleigh damping C = a0 M + a1 K from two anchors.
 
     Solves ζ_i = a0/(2ω_i) + a1 ω_i/2 for i = 1, 2 (Chopra, *Dynamics of Structures*,
@@ -33,8 +37,9 @@ def rayleigh_coefficients(spec, key: str = "bridge.rayleigh_damping") -> tuple[f
     except (TypeError, ValueError):
         raise ScenarioError(key, "frequencies and ratios must be lists of two numbers") from None
     if f.shape != (2,) or not np.all(np.isfinite(f)) or np.any(f <= 0) or f[0] == f[1]:
-        raise ScenarioError(f"{key}.frequencies", f"expected two different positive "
-                                                  f"frequencies [Hz], got {f.tolist()}")
+        raise ScenarioError(
+            f"{key}.frequencies", f"expected two different positive frequencies [Hz], got {f.tolist()}"
+        )
     if z.shape != (2,) or not np.all(np.isfinite(z)) or np.any(z < 0) or np.any(z >= 1):
         raise ScenarioError(f"{key}.ratios", f"expected two ratios in [0, 1), got {z.tolist()}")
     w = 2.0 * np.pi * f
@@ -42,7 +47,9 @@ def rayleigh_coefficients(spec, key: str = "bridge.rayleigh_damping") -> tuple[f
     return float(a0), float(a1)
 
 
-def rayleigh_damping_ratios(frequency, spec, key: str = "bridge.rayleigh_damping") -> np.ndarray:
+def rayleigh_damping_ratios(
+    frequency: ArrayLike, spec: Mapping[str, Any], key: str = "bridge.rayleigh_damping"
+) -> FloatArray:
     """Modal damping ratios ζ_n = a0/(2ω_n) + a1 ω_n/2 [-] of Rayleigh damping at the
     natural ``frequency`` [Hz] (see :func:`rayleigh_coefficients`).
 
@@ -54,16 +61,20 @@ def rayleigh_damping_ratios(frequency, spec, key: str = "bridge.rayleigh_damping
     zeta = 0.5 * a0 / w + 0.5 * a1 * w
     if np.any(zeta < 0):
         n = int(np.flatnonzero(zeta < 0)[0])
-        raise ScenarioError(key, f"a0 = {a0:.4g} 1/s, a1 = {a1:.4g} s give a negative damping "
-                                 f"ratio {zeta[n]:.3g} for mode {n + 1} ({w[n] / (2 * np.pi):.3g} Hz); "
-                                 "choose anchors that bracket the modes used")
+        raise ScenarioError(
+            key,
+            f"a0 = {a0:.4g} 1/s, a1 = {a1:.4g} s give a negative damping "
+            f"ratio {zeta[n]:.3g} for mode {n + 1} ({w[n] / (2 * np.pi):.3g} Hz); "
+            "choose anchors that bracket the modes used",
+        )
     return zeta
 
 
-def with_rayleigh_damping(bridge: ModalBridge, spec, key="bridge.rayleigh_damping") -> ModalBridge:
+def with_rayleigh_damping(
+    bridge: ModalBridge, spec: Mapping[str, Any], key: str = "bridge.rayleigh_damping"
+) -> ModalBridge:
     """The model with Rayleigh damping (ratios replace the model's), coefficients in attrs."""
     a0, a1 = rayleigh_coefficients(spec, key)
     out = bridge.with_damping(rayleigh_damping_ratios(bridge.frequency, spec, key), key)
-    out.attrs.update({"damping": "Rayleigh C = a0 M + a1 K", "rayleigh_a0_per_s": a0,
-                      "rayleigh_a1_s": a1})
+    out.attrs.update({"damping": "Rayleigh C = a0 M + a1 K", "rayleigh_a0_per_s": a0, "rayleigh_a1_s": a1})
     return out

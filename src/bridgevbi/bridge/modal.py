@@ -37,13 +37,18 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import xarray as xr
+from numpy.typing import ArrayLike, NDArray
 
 from bridgevbi.errors import ScenarioError, warn_input
 
 RESPONSES = ("displacement", "bending_moment")
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.intp]
 
 
 #: Two stations closer than this [m] are the same station (a station given to 6 decimals
@@ -85,8 +90,7 @@ _DESCRIPTIONS = {
         "unit downward force at x"
     ),
     "influence_bending_moment": (
-        "static bending moment (sagging positive) at influence_station due to a unit "
-        "downward force at x"
+        "static bending moment (sagging positive) at influence_station due to a unit downward force at x"
     ),
     "influence_slope_displacement": (
         "derivative with respect to x of influence_displacement (with it, the cubic Hermite "
@@ -139,19 +143,19 @@ class ModalBridge:
         Provenance (source, mass per length used by eq. (3), Rayleigh coefficients, …).
     """
 
-    x: np.ndarray
-    frequency: np.ndarray
-    damping_ratio: np.ndarray
-    mode_shape: np.ndarray
-    mode_slope: np.ndarray
-    mode_moment: np.ndarray | None = None
-    influence_station: np.ndarray | None = None
-    influence: dict = field(default_factory=dict)
-    influence_mode_moment: np.ndarray | None = None
-    influence_slope: dict = field(default_factory=dict)
-    supports: np.ndarray | None = None
+    x: FloatArray
+    frequency: FloatArray
+    damping_ratio: FloatArray
+    mode_shape: FloatArray
+    mode_slope: FloatArray
+    mode_moment: FloatArray | None = None
+    influence_station: FloatArray | None = None
+    influence: dict[str, FloatArray] = field(default_factory=dict)
+    influence_mode_moment: FloatArray | None = None
+    influence_slope: dict[str, FloatArray] = field(default_factory=dict)
+    supports: FloatArray | None = None
     name: str = "bridge"
-    attrs: dict = field(default_factory=dict)
+    attrs: dict[str, Any] = field(default_factory=dict)
 
     @property
     def n_modes(self) -> int:
@@ -175,16 +179,16 @@ class ModalBridge:
         return self.end - self.start
 
     @property
-    def circular_frequency(self) -> np.ndarray:
+    def circular_frequency(self) -> FloatArray:
         """ω_n = 2π f_n [rad/s]."""
         return 2.0 * np.pi * self.frequency
 
-    def replace(self, **changes) -> "ModalBridge":
+    def replace(self, **changes: Any) -> ModalBridge:
         """A copy with some fields changed (the attrs dict is copied)."""
         changes.setdefault("attrs", dict(self.attrs))
         return dataclasses.replace(self, **changes)
 
-    def with_lanes(self, n_lanes: int) -> "ModalBridge":
+    def with_lanes(self, n_lanes: int) -> ModalBridge:
         """Return the model with ``n_lanes`` lanes.
 
         A model built with one lane (a beam, whose ordinate is the same across the deck) is
@@ -196,60 +200,63 @@ class ModalBridge:
         if self.n_lanes != 1:
             raise ScenarioError(
                 "vehicles[].lane",
-                f"lane index {n_lanes - 1} does not exist; the modal model has lanes "
-                f"0..{self.n_lanes - 1}",
+                f"lane index {n_lanes - 1} does not exist; the modal model has lanes 0..{self.n_lanes - 1}",
             )
 
-        def rep(a):
+        def rep(a: FloatArray | None) -> FloatArray | None:
             return None if a is None else np.repeat(a, n_lanes, axis=0)
 
         return self.replace(
-            mode_shape=rep(self.mode_shape), mode_slope=rep(self.mode_slope),
+            mode_shape=rep(self.mode_shape),
+            mode_slope=rep(self.mode_slope),
             mode_moment=rep(self.mode_moment),
             influence={k: rep(v) for k, v in self.influence.items()},
             influence_mode_moment=rep(self.influence_mode_moment),
             influence_slope={k: rep(v) for k, v in self.influence_slope.items()},
         )
 
-    def truncated(self, n_modes: int) -> "ModalBridge":
+    def truncated(self, n_modes: int) -> ModalBridge:
         """The model with its ``n_modes`` lowest modes only."""
         if n_modes > self.n_modes:
-            raise ScenarioError(
-                "bridge.modes", f"asked for {n_modes} modes, the model has {self.n_modes}"
-            )
+            raise ScenarioError("bridge.modes", f"asked for {n_modes} modes, the model has {self.n_modes}")
         s = slice(0, n_modes)
 
-        def cut(a):
+        def cut(a: FloatArray | None) -> FloatArray | None:
             return None if a is None else a[..., s]
 
         return self.replace(
-            frequency=self.frequency[s], damping_ratio=self.damping_ratio[s],
-            mode_shape=cut(self.mode_shape), mode_slope=cut(self.mode_slope),
+            frequency=self.frequency[s],
+            damping_ratio=self.damping_ratio[s],
+            mode_shape=cut(self.mode_shape),
+            mode_slope=cut(self.mode_slope),
             mode_moment=cut(self.mode_moment),
             influence_mode_moment=cut(self.influence_mode_moment),
         )
 
-    def with_damping(self, damping_ratio, key: str = "bridge.damping_ratio") -> "ModalBridge":
+    def with_damping(self, damping_ratio: ArrayLike, key: str = "bridge.damping_ratio") -> ModalBridge:
         """The model with modal damping ratios ``damping_ratio`` [-] (one, or one per mode)."""
         z = np.atleast_1d(np.asarray(damping_ratio, dtype=float))
         if z.size == 1:
             z = np.repeat(z, self.n_modes)
         if z.size < self.n_modes or not np.all(np.isfinite(z)) or np.any(z < 0):
-            raise ScenarioError(key, f"expected one ratio or one per mode ({self.n_modes}), "
-                                     f"finite and non-negative")
+            raise ScenarioError(
+                key, f"expected one ratio or one per mode ({self.n_modes}), finite and non-negative"
+            )
         if z.size > self.n_modes:
-            warn_input(key, f"{z.size} ratios for {self.n_modes} modes: the last "
-                            f"{z.size - self.n_modes} are not used")
-        return self.replace(damping_ratio=z[:self.n_modes].copy())
+            warn_input(
+                key,
+                f"{z.size} ratios for {self.n_modes} modes: the last {z.size - self.n_modes} are not used",
+            )
+        return self.replace(damping_ratio=z[: self.n_modes].copy())
 
-    def span_midpoints(self) -> np.ndarray | None:
+    def span_midpoints(self) -> FloatArray | None:
         """Midpoint of each span [m], or None when the supports are not known."""
         if self.supports is None or self.supports.size < 2:
             return None
         return 0.5 * (self.supports[:-1] + self.supports[1:])
 
     # -- evaluation -------------------------------------------------------------------
-    def shape_at(self, lane: int, positions) -> np.ndarray:
+    def shape_at(self, lane: int, positions: ArrayLike) -> FloatArray:
         """Mode-shape ordinates at ``positions`` [m] of one lane, shape (n_pos, n_modes).
 
         Cubic Hermite interpolation from ordinates and slopes (exact for the cubic
@@ -259,29 +266,29 @@ class ModalBridge:
             self.x, self.mode_shape[lane], self.mode_slope[lane], np.asarray(positions, float)
         )
 
-    def influence_rows(self, stations) -> np.ndarray | None:
+    def influence_rows(self, stations: ArrayLike) -> IntArray | None:
         """Index into ``influence_station`` of each of ``stations`` [m], or None if one of
         them is not an influence station (within :data:`STATION_TOLERANCE`)."""
         if self.influence_station is None or not self.influence:
             return None
         st = np.atleast_1d(np.asarray(stations, float))
         gap = np.abs(st[:, None] - self.influence_station[None, :])
-        rows = np.argmin(gap, axis=1)
+        rows: IntArray = np.argmin(gap, axis=1)
         if np.any(gap[np.arange(st.size), rows] > STATION_TOLERANCE):
             return None
         return rows
 
-    def has_influence(self, response: str, stations) -> bool:
+    def has_influence(self, response: str, stations: ArrayLike) -> bool:
         """Whether static influence lines of ``response`` are given at all ``stations``."""
         return response in self.influence and self.influence_rows(stations) is not None
 
-    def has_modal_response(self, response: str, stations) -> bool:
+    def has_modal_response(self, response: str, stations: ArrayLike) -> bool:
         """Whether the modal ordinates R_n of ``response`` are known at ``stations``."""
         if response == "displacement" or self.mode_moment is not None:
             return True
         return self.influence_mode_moment is not None and self.influence_rows(stations) is not None
 
-    def modal_response_at(self, response: str, lane: int, stations) -> np.ndarray:
+    def modal_response_at(self, response: str, lane: int, stations: ArrayLike) -> FloatArray:
         """Modal ordinates R_n(x) of ``response`` at ``stations``, shape (n_st, n_modes).
 
         Displacement: φ_n (Hermite).  Bending moment: ``mode_moment``, linear between the
@@ -295,18 +302,20 @@ class ModalBridge:
         if self.mode_moment is not None:
             mm = self.mode_moment[lane]
             return np.stack(
-                [np.interp(stations, self.x, mm[:, n], left=0.0, right=0.0)
-                 for n in range(self.n_modes)], axis=-1
+                [np.interp(stations, self.x, mm[:, n], left=0.0, right=0.0) for n in range(self.n_modes)],
+                axis=-1,
             )
         rows = self.influence_rows(stations)
         if self.influence_mode_moment is not None and rows is not None:
-            return self.influence_mode_moment[lane][rows]
+            ordinates: FloatArray = self.influence_mode_moment[lane][rows]
+            return ordinates
         raise ScenarioError(
-            "bridge", "the modal model has neither moment shapes nor moment influence lines "
-            "at these stations; bending moments cannot be recovered"
+            "bridge",
+            "the modal model has neither moment shapes nor moment influence lines "
+            "at these stations; bending moments cannot be recovered",
         )
 
-    def influence_at(self, response: str, lane: int, stations) -> np.ndarray:
+    def influence_at(self, response: str, lane: int, stations: ArrayLike) -> FloatArray:
         """Influence lines of ``response`` at ``stations``, shape (n_st, n_points).
 
         Each station must be one of ``influence_station`` (checked by
@@ -315,11 +324,13 @@ class ModalBridge:
         """
         rows = self.influence_rows(stations)
         if response not in self.influence or rows is None:
-            raise ScenarioError("output.stations", f"no {response} influence line at "
-                                                   f"{_fmt(stations)} m")
-        return self.influence[response][lane][rows]
+            raise ScenarioError("output.stations", f"no {response} influence line at {_fmt(stations)} m")
+        lines: FloatArray = self.influence[response][lane][rows]
+        return lines
 
-    def influence_line(self, response: str, lane: int, stations, positions) -> np.ndarray:
+    def influence_line(
+        self, response: str, lane: int, stations: ArrayLike, positions: ArrayLike
+    ) -> FloatArray:
         """Influence ordinates of ``response`` at ``stations`` for unit downward forces at
         ``positions`` [m], shape (n_pos, n_st): cubic Hermite in the force position where
         the model gives slopes, else linear; zero off the deck."""
@@ -328,11 +339,11 @@ class ModalBridge:
         if response in self.influence_slope:
             slope = self.influence_slope[response][lane][self.influence_rows(stations)]
             return hermite_interpolate(self.x, table.T, slope.T, positions)
-        return np.stack([np.interp(positions, self.x, row, left=0.0, right=0.0)
-                         for row in table], axis=1)
+        return np.stack([np.interp(positions, self.x, row, left=0.0, right=0.0) for row in table], axis=1)
 
-    def check_stations(self, stations, recovery: str = "mode_acceleration",
-                       default: bool = False) -> None:
+    def check_stations(
+        self, stations: ArrayLike, recovery: str = "mode_acceleration", default: bool = False
+    ) -> None:
         """Refuse output ``stations`` [m] where ``recovery`` would need influence lines
         that the model does not give.
 
@@ -343,6 +354,8 @@ class ModalBridge:
         """
         if recovery != "mode_acceleration" or not self.influence:
             return
+        # influence lines always come with their stations (validate_influence, the beam)
+        assert self.influence_station is not None
         st = np.atleast_1d(np.asarray(stations, float))
         gap = np.abs(st[:, None] - self.influence_station[None, :]).min(axis=1)
         missing = st[gap > STATION_TOLERANCE]
@@ -353,14 +366,16 @@ class ModalBridge:
                 available = f"only at {_fmt(xi)} m"
             else:
                 near = np.unique(np.concatenate([xi[np.argsort(np.abs(xi - m))[:2]] for m in missing]))
-                available = (f"at {xi.size} stations from {xi[0]:g} to {xi[-1]:g} m, the nearest "
-                             f"being {_fmt(near)} m")
+                available = (
+                    f"at {xi.size} stations from {xi[0]:g} to {xi[-1]:g} m, the nearest being {_fmt(near)} m"
+                )
             raise ScenarioError(
                 "output.stations",
                 f"{what} {_fmt(missing)} m have no influence lines in the modal model, which "
                 f"gives them {available}; choose output stations among these (an influence "
                 "line cannot be interpolated between its stations), or set output.recovery: "
-                "modal_sum")
+                "modal_sum",
+            )
 
     # -- xarray -------------------------------------------------------------------------
     def to_dataset(self) -> xr.Dataset:
@@ -383,8 +398,10 @@ class ModalBridge:
             for resp, arr in self.influence_slope.items():
                 data[f"influence_slope_{resp}"] = (("lane", "influence_station", "x"), arr)
             if self.influence_mode_moment is not None:
-                data["influence_mode_moment"] = (("lane", "influence_station", "mode"),
-                                                 self.influence_mode_moment)
+                data["influence_mode_moment"] = (
+                    ("lane", "influence_station", "mode"),
+                    self.influence_mode_moment,
+                )
         ds = xr.Dataset(data, coords=coords)
         for name in list(ds.variables):
             if name in _UNITS:
@@ -402,12 +419,12 @@ class ModalBridge:
         return ds
 
 
-def _fmt(values) -> str:
+def _fmt(values: ArrayLike) -> str:
     return ", ".join(f"{v:g}" for v in np.atleast_1d(values))
 
 
 # -- supports and moments from influence lines ---------------------------------------------
-def detect_supports(x, mode_shape, rtol: float = 1e-9) -> np.ndarray | None:
+def detect_supports(x: ArrayLike, mode_shape: ArrayLike, rtol: float = 1e-9) -> FloatArray | None:
     """Supports read off the modes: the stations where every mode of every lane vanishes
     (to ``rtol`` of its largest ordinate).  None unless both deck ends are among them (a
     model with elastic bearings or cantilevers has no such stations, and then nobody can
@@ -420,7 +437,9 @@ def detect_supports(x, mode_shape, rtol: float = 1e-9) -> np.ndarray | None:
     return np.asarray(x, float)[zero]
 
 
-def hermite_interpolate(x, values, slopes, positions):
+def hermite_interpolate(
+    x: FloatArray, values: FloatArray, slopes: FloatArray, positions: ArrayLike
+) -> FloatArray:
     """Cubic Hermite interpolation of columns of ``values`` at ``positions``.
 
     Parameters
@@ -448,6 +467,5 @@ def hermite_interpolate(x, values, slopes, positions):
     h10 = s**3 - 2 * s**2 + s
     h01 = -2 * s**3 + 3 * s**2
     h11 = s**3 - s**2
-    out[inside] = (h00 * values[i] + h10 * h * slopes[i] + h01 * values[i + 1]
-                   + h11 * h * slopes[i + 1])
+    out[inside] = h00 * values[i] + h10 * h * slopes[i] + h01 * values[i + 1] + h11 * h * slopes[i + 1]
     return out

@@ -32,17 +32,23 @@ mass-normalised, no ``modal_mass``) give a :class:`~bridgevbi.bridge.ModalModelW
 
 from __future__ import annotations
 
+import os
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
+from typing import Any, TypedDict
 
 import numpy as np
 import pandas as pd
 import scipy.interpolate
 import xarray as xr
+from numpy.typing import ArrayLike
 
 from bridgevbi.bridge.modal import (
     LONGEST_DECK,
     RESPONSES,
     STATION_TOLERANCE,
+    FloatArray,
+    IntArray,
     ModalBridge,
     _fmt,
     detect_supports,
@@ -52,9 +58,10 @@ from bridgevbi.bridge.normalisation import (
     with_moments_from_influence,
 )
 from bridgevbi.errors import ScenarioError, warn_input
+from bridgevbi.validate import check_keys
 
 
-def spline_slopes(x: np.ndarray, mode_shape: np.ndarray) -> np.ndarray:
+def spline_slopes(x: FloatArray, mode_shape: FloatArray) -> FloatArray:
     """dφ/dx from a cubic spline through the ordinates, per lane and mode.
 
     Parameters
@@ -62,22 +69,43 @@ def spline_slopes(x: np.ndarray, mode_shape: np.ndarray) -> np.ndarray:
     x : ndarray (n_points,) [m]
     mode_shape : ndarray (n_lanes, n_points, n_modes)
     """
+    slope: FloatArray
     if x.size < 4:
-        return np.gradient(mode_shape, x, axis=1)
+        slope = np.gradient(mode_shape, x, axis=1)
+        return slope
     spline = scipy.interpolate.CubicSpline(x, mode_shape, axis=1)
-    return spline(x, 1)
+    slope = spline(x, 1)
+    return slope
 
 
-def validate_modal_arrays(x, frequency, mode_shape, damping_ratio=None, modal_mass=None,
-                          key="modal_file", frequency_key=None):
+class ModalArrays(TypedDict):
+    """The checked arrays of a modal model (:func:`validate_modal_arrays`)."""
+
+    x: FloatArray  # (n_points,) [m], increasing
+    frequency: FloatArray  # (n_modes,) [Hz], ascending
+    damping_ratio: FloatArray  # (n_modes,) [-]
+    mode_shape: FloatArray  # (n_lanes, n_points, n_modes) [kg^-1/2], mass-normalised
+    order: IntArray  # the modes' sort permutation (file order -> ascending)
+
+
+def validate_modal_arrays(
+    x: ArrayLike,
+    frequency: ArrayLike,
+    mode_shape: ArrayLike,
+    damping_ratio: ArrayLike | None = None,
+    modal_mass: ArrayLike | None = None,
+    key: str = "modal_file",
+    frequency_key: str | None = None,
+) -> ModalArrays:
     """Check and normalise the arrays of a modal model.
 
     ``key`` prefixes the errors of ``x`` and ``mode_shape``; ``frequency_key`` (default
     ``key``) those of ``frequency``, ``damping_ratio`` and ``modal_mass``, which a CSV model
     gives in its own file.
 
-    Returns a dict with ``x``, ``frequency``, ``damping_ratio``, ``mode_shape`` (3-D,
-    mass-normalised, modes sorted by frequency) and ``order`` (the sort permutation).
+    Returns a dict (:class:`ModalArrays`) with ``x``, ``frequency``, ``damping_ratio``,
+    ``mode_shape`` (3-D, mass-normalised, modes sorted by frequency) and ``order`` (the
+    sort permutation).
     """
     fkey = key if frequency_key is None else frequency_key
     x = np.asarray(x, dtype=float)
@@ -92,9 +120,12 @@ def validate_modal_arrays(x, frequency, mode_shape, damping_ratio=None, modal_ma
     if np.any(dx < 0):
         raise ScenarioError(f"{key}.x", "stations must be sorted in increasing x")
     if x[-1] - x[0] > LONGEST_DECK:
-        raise ScenarioError(f"{key}.x", f"the deck would be {x[-1] - x[0]:.6g} m long "
-                                        f"(x = {x[0]:g} .. {x[-1]:g}); x must be in metres "
-                                        f"(decks over {LONGEST_DECK:g} m are refused)")
+        raise ScenarioError(
+            f"{key}.x",
+            f"the deck would be {x[-1] - x[0]:.6g} m long "
+            f"(x = {x[0]:g} .. {x[-1]:g}); x must be in metres "
+            f"(decks over {LONGEST_DECK:g} m are refused)",
+        )
     freq = np.atleast_1d(np.asarray(frequency, dtype=float))
     if freq.ndim != 1 or freq.size == 0:
         raise ScenarioError(f"{fkey}.frequency", "expected a 1-D array of frequencies [Hz]")
@@ -115,20 +146,20 @@ def validate_modal_arrays(x, frequency, mode_shape, damping_ratio=None, modal_ma
     if still.size:
         # a vertical shape that is zero along every lane: a lateral or torsional mode of a
         # spatial model (it does not act in the planar engine), or columns left empty
-        warn_input(f"{key}.mode_shape",
-                   f"mode(s) {', '.join(str(int(m) + 1) for m in still)} (of {freq.size}, in file order) "
-                   "have no vertical ordinate along any lane, so no vehicle excites them; check "
-                   "that the file is complete")
+        warn_input(
+            f"{key}.mode_shape",
+            f"mode(s) {', '.join(str(int(m) + 1) for m in still)} (of {freq.size}, in file order) "
+            "have no vertical ordinate along any lane, so no vehicle excites them; check "
+            "that the file is complete",
+        )
     if damping_ratio is None:
         zeta = np.zeros(freq.size)
     else:
         zeta = np.atleast_1d(np.asarray(damping_ratio, dtype=float))
         if zeta.size == 1:
             zeta = np.repeat(zeta, freq.size)
-        if zeta.shape != freq.shape or not np.all(np.isfinite(zeta)) or np.any(zeta < 0) \
-                or np.any(zeta >= 1):
-            raise ScenarioError(f"{fkey}.damping_ratio",
-                                f"expected {freq.size} finite ratios in [0, 1)")
+        if zeta.shape != freq.shape or not np.all(np.isfinite(zeta)) or np.any(zeta < 0) or np.any(zeta >= 1):
+            raise ScenarioError(f"{fkey}.damping_ratio", f"expected {freq.size} finite ratios in [0, 1)")
     if modal_mass is not None:
         mm = np.atleast_1d(np.asarray(modal_mass, dtype=float))
         if mm.shape != freq.shape or not np.all(np.isfinite(mm)) or np.any(mm <= 0):
@@ -145,7 +176,7 @@ def validate_modal_arrays(x, frequency, mode_shape, damping_ratio=None, modal_ma
     }
 
 
-def _read_csv(path: Path, key: str, required) -> pd.DataFrame:
+def _read_csv(path: Path, key: str, required: Iterable[str]) -> pd.DataFrame:
     if not path.is_file():
         raise ScenarioError(key, f"file not found: {path}")
     try:
@@ -165,7 +196,9 @@ def _read_csv(path: Path, key: str, required) -> pd.DataFrame:
     return numeric
 
 
-def _read_mode_table(path, key, mode_numbers=None):
+def _read_mode_table(
+    path: Path, key: str, mode_numbers: Sequence[int] | None = None
+) -> tuple[FloatArray, FloatArray, list[int]]:
     """A table in the ``shapes`` layout: stations x [m] and the (lane, x, mode) array, with
     the mode numbers (sorted).  ``mode_numbers``, when given, must be matched."""
     table = _read_csv(path, key, ["x"])
@@ -185,7 +218,7 @@ def _read_mode_table(path, key, mode_numbers=None):
     lanes = sorted(table["lane"].astype(int).unique())
     if lanes != list(range(len(lanes))):
         raise ScenarioError(key, f"lanes must be numbered 0, 1, …; got {lanes}")
-    x = None
+    x: FloatArray | None = None
     arrays = []
     for lane in lanes:
         part = table[table["lane"].astype(int) == lane]
@@ -195,35 +228,39 @@ def _read_mode_table(path, key, mode_numbers=None):
         elif xl.shape != x.shape or not np.allclose(xl, x):
             raise ScenarioError(key, "every lane must use the same stations x")
         arrays.append(part[[f"mode_{n}" for n in numbers]].to_numpy(float))
-    return x, np.stack(arrays), numbers
+    table_3d = np.stack(arrays)
+    assert x is not None  # one lane at least, or np.stack has refused the empty list
+    return x, table_3d, numbers
 
 
-def read_modal_csv(spec: dict, base_dir: Path, key: str = "bridge.modal_file") -> ModalBridge:
+def read_modal_csv(spec: Mapping[str, Any], base_dir: Path, key: str = "bridge.modal_file") -> ModalBridge:
     """Read the CSV form of a modal model (see module docstring)."""
     for req in ("shapes", "frequencies"):
         if req not in spec:
             raise ScenarioError(key, f"missing {req!r} (path of a CSV file)")
-    unknown = set(spec) - {"shapes", "frequencies", "influence", "moments", "mass_per_length"}
-    if unknown:
-        raise ScenarioError(f"{key}.{sorted(unknown)[0]}", "unknown key; allowed: shapes, "
-                            "frequencies, influence, moments, mass_per_length")
+    check_keys(spec, ("shapes", "frequencies", "influence", "moments", "mass_per_length"), key)
     x, shape, numbers = _read_mode_table(base_dir / spec["shapes"], f"{key}.shapes")
     freqs = _read_csv(base_dir / spec["frequencies"], f"{key}.frequencies", ["mode", "frequency"])
     freqs = freqs.set_index("mode")
     if numbers != sorted(freqs.index.astype(int).tolist()):
-        raise ScenarioError(f"{key}.frequencies",
-                            f"modes {sorted(freqs.index.astype(int).tolist())} do not match the "
-                            f"shape columns {numbers}")
+        raise ScenarioError(
+            f"{key}.frequencies",
+            f"modes {sorted(freqs.index.astype(int).tolist())} do not match the shape columns {numbers}",
+        )
     fr = freqs.loc[numbers]
     modal_mass = fr["modal_mass"].to_numpy(float) if "modal_mass" in fr else None
     arrays = validate_modal_arrays(
-        x=x, frequency=fr["frequency"].to_numpy(float), mode_shape=shape,
+        x=x,
+        frequency=fr["frequency"].to_numpy(float),
+        mode_shape=shape,
         damping_ratio=fr["damping_ratio"].to_numpy(float) if "damping_ratio" in fr else None,
-        modal_mass=modal_mass, key=f"{key}.shapes", frequency_key=f"{key}.frequencies",
+        modal_mass=modal_mass,
+        key=f"{key}.shapes",
+        frequency_key=f"{key}.frequencies",
     )
     order = arrays["order"]
     n_lanes = arrays["mode_shape"].shape[0]
-    moment = None
+    moment: FloatArray | None = None
     if spec.get("moments"):
         xm, moment, _ = _read_mode_table(base_dir / spec["moments"], f"{key}.moments", numbers)
         if xm.shape != x.shape or not np.allclose(xm, x) or moment.shape[0] != n_lanes:
@@ -231,21 +268,31 @@ def read_modal_csv(spec: dict, base_dir: Path, key: str = "bridge.modal_file") -
         if modal_mass is not None:
             moment = moment / np.sqrt(modal_mass)
         moment = moment[..., order]
-    influence, station = {}, None
+    influence: dict[str, FloatArray] = {}
+    station: FloatArray | None = None
     if spec.get("influence"):
-        influence, station = _read_influence_csv(base_dir / spec["influence"], arrays["x"],
-                                                 n_lanes, f"{key}.influence")
+        influence, station = _read_influence_csv(
+            base_dir / spec["influence"], arrays["x"], n_lanes, f"{key}.influence"
+        )
     bridge = ModalBridge(
-        x=arrays["x"], frequency=arrays["frequency"], damping_ratio=arrays["damping_ratio"],
-        mode_shape=arrays["mode_shape"], mode_slope=spline_slopes(arrays["x"], arrays["mode_shape"]),
-        mode_moment=moment, influence_station=station, influence=influence,
-        supports=detect_supports(arrays["x"], arrays["mode_shape"]), name=str(spec["shapes"]),
+        x=arrays["x"],
+        frequency=arrays["frequency"],
+        damping_ratio=arrays["damping_ratio"],
+        mode_shape=arrays["mode_shape"],
+        mode_slope=spline_slopes(arrays["x"], arrays["mode_shape"]),
+        mode_moment=moment,
+        influence_station=station,
+        influence=influence,
+        supports=detect_supports(arrays["x"], arrays["mode_shape"]),
+        name=str(spec["shapes"]),
         attrs={"source": f"CSV {spec['shapes']}"},
     )
     return with_moments_from_influence(bridge, spec.get("mass_per_length"), key)
 
 
-def _read_influence_csv(path, x, n_lanes, key):
+def _read_influence_csv(
+    path: Path, x: FloatArray, n_lanes: int, key: str
+) -> tuple[dict[str, FloatArray], FloatArray | None]:
     df = _read_csv(path, key, ["lane", "response", "station", "x", "value"])
     unknown = set(df["response"]) - set(RESPONSES)
     if unknown:
@@ -254,7 +301,7 @@ def _read_influence_csv(path, x, n_lanes, key):
     if lanes[0] < 0 or lanes[-1] >= n_lanes:
         raise ScenarioError(key, f"lanes {[int(v) for v in lanes]}; the shapes have lanes 0..{n_lanes - 1}")
     stations = np.unique(df["station"].to_numpy(float))
-    influence = {}
+    influence: dict[str, FloatArray] = {}
     for resp, part in df.groupby("response"):
         arr = np.full((n_lanes, stations.size, x.size), np.nan)
         for (lane, st), rows in part.groupby(["lane", "station"]):
@@ -263,17 +310,23 @@ def _read_influence_csv(path, x, n_lanes, key):
             if np.any(np.diff(xs) <= 0):
                 raise ScenarioError(key, f"lane {lane} station {st}: x must be strictly increasing")
             arr[int(lane), np.searchsorted(stations, st)] = np.interp(
-                x, xs, rows["value"].to_numpy(float), left=0.0, right=0.0)
+                x, xs, rows["value"].to_numpy(float), left=0.0, right=0.0
+            )
         if np.isnan(arr).any():
             lane, row = np.argwhere(np.isnan(arr[:, :, 0]))[0]
-            raise ScenarioError(key, f"{resp}: no line for lane {lane} at station "
-                                     f"{stations[row]:g} m (every lane needs every station)")
+            raise ScenarioError(
+                key,
+                f"{resp}: no line for lane {lane} at station "
+                f"{stations[row]:g} m (every lane needs every station)",
+            )
         influence[resp] = arr
-    stations, influence = validate_influence(stations, influence, x, n_lanes, key)
-    return influence, stations
+    checked, influence = validate_influence(stations, influence, x, n_lanes, key)
+    return influence, checked
 
 
-def validate_influence(station, influence, x, n_lanes, key):
+def validate_influence(
+    station: ArrayLike | None, influence: dict[str, FloatArray], x: FloatArray, n_lanes: int, key: str
+) -> tuple[FloatArray | None, dict[str, FloatArray]]:
     """Check influence stations (finite, increasing, on the deck) and the tables' shapes
     (lane, influence_station, x) and values; returns ``(station, influence)``."""
     if not influence:
@@ -282,31 +335,36 @@ def validate_influence(station, influence, x, n_lanes, key):
         raise ScenarioError(f"{key}.influence_station", "influence lines without their stations")
     station = np.atleast_1d(np.asarray(station, float))
     if not np.all(np.isfinite(station)) or np.any(np.diff(station) <= 0):
-        raise ScenarioError(f"{key}.influence_station", "expected finite, strictly increasing "
-                                                        "stations [m]")
+        raise ScenarioError(f"{key}.influence_station", "expected finite, strictly increasing stations [m]")
     off = station[(station < x[0] - 1e-9) | (station > x[-1] + 1e-9)]
     if off.size:
-        raise ScenarioError(f"{key}.influence_station",
-                            f"station(s) {', '.join(f'{v:g}' for v in off)} m lie off the deck "
-                            f"[{x[0]:g}, {x[-1]:g}] m (same units as x: metres)")
+        raise ScenarioError(
+            f"{key}.influence_station",
+            f"station(s) {', '.join(f'{v:g}' for v in off)} m lie off the deck "
+            f"[{x[0]:g}, {x[-1]:g}] m (same units as x: metres)",
+        )
     for resp, arr in influence.items():
         want = (n_lanes, station.size, x.size)
         if arr.shape != want:
-            raise ScenarioError(f"{key}.influence_{resp}", f"expected shape (lane, "
-                                f"influence_station, x) = {want}, got {arr.shape}")
+            raise ScenarioError(
+                f"{key}.influence_{resp}",
+                f"expected shape (lane, influence_station, x) = {want}, got {arr.shape}",
+            )
         if not np.all(np.isfinite(arr)):
             raise ScenarioError(f"{key}.influence_{resp}", "values must be finite")
     return station, influence
 
 
-def load_modal_file(spec, base_dir=".", key: str = "bridge.modal_file") -> ModalBridge:
+def load_modal_file(
+    spec: object, base_dir: str | os.PathLike[str] = ".", key: str = "bridge.modal_file"
+) -> ModalBridge:
     """Load a modal model from a NetCDF path or a CSV mapping (module docstring)."""
-    base_dir = Path(base_dir)
+    base = Path(base_dir)
     if isinstance(spec, dict):
-        return read_modal_csv(spec, base_dir, key)
+        return read_modal_csv(spec, base, key)
     if not isinstance(spec, (str, Path)):
         raise ScenarioError(key, "expected a NetCDF path or a mapping {shapes, frequencies}")
-    path = base_dir / spec
+    path = base / spec
     if not path.is_file():
         raise ScenarioError(key, f"file not found: {path}")
     try:
@@ -317,7 +375,7 @@ def load_modal_file(spec, base_dir=".", key: str = "bridge.modal_file") -> Modal
     return from_dataset(ds, key=key)
 
 
-def _parse_numbers(value) -> np.ndarray | None:
+def _parse_numbers(value: object) -> FloatArray | None:
     """A list of numbers from an attribute (comma-separated string or numbers)."""
     if value is None:
         return None
@@ -329,7 +387,9 @@ def _parse_numbers(value) -> np.ndarray | None:
         return None
 
 
-def from_dataset(ds: xr.Dataset, key: str = "modal_file", mass_per_length=None) -> ModalBridge:
+def from_dataset(
+    ds: xr.Dataset, key: str = "modal_file", mass_per_length: ArrayLike | None = None
+) -> ModalBridge:
     """Build a :class:`ModalBridge` from its xarray representation (see ``to_dataset``).
 
     ``modal_mass(mode)`` [kg], when present, divides the shapes, slopes and moments (so
@@ -339,14 +399,12 @@ def from_dataset(ds: xr.Dataset, key: str = "modal_file", mass_per_length=None) 
     :func:`with_moments_from_influence` (mass per length from ``mass_per_length``, the
     attribute ``mass_per_length_kg_m``, or inferred).
     """
-    pass
-
     for required in ("frequency", "mode_shape", "x"):
         if required not in ds.variables:
             raise ScenarioError(key, f"missing variable {required!r}")
     x = np.asarray(ds["x"].values, float)
 
-    def get(name, dims):
+    def get(name: str, dims: tuple[str, ...]) -> FloatArray | None:
         """Variable ``name`` with dims ``dims`` (a missing leading ``lane`` is added)."""
         if name not in ds:
             return None
@@ -354,20 +412,29 @@ def from_dataset(ds: xr.Dataset, key: str = "modal_file", mass_per_length=None) 
         if dims[0] == "lane" and "lane" not in var.dims:
             var = var.expand_dims(lane=[0])
         if set(var.dims) != set(dims):
-            raise ScenarioError(f"{key}.{name}", f"expected dimensions {dims} (or without "
-                                                 f"'lane'), got {var.dims}")
+            raise ScenarioError(
+                f"{key}.{name}", f"expected dimensions {dims} (or without 'lane'), got {var.dims}"
+            )
         return np.asarray(var.transpose(*dims).values, float)
 
     lxm = ("lane", "x", "mode")
     shape = get("mode_shape", lxm)
     modal_mass = get("modal_mass", ("mode",))
+    frequency = get("frequency", ("mode",))
+    # present: the required variables are checked above
+    assert shape is not None and frequency is not None
     arrays = validate_modal_arrays(
-        x=x, frequency=get("frequency", ("mode",)), mode_shape=shape,
-        damping_ratio=get("damping_ratio", ("mode",)), modal_mass=modal_mass, key=key)
+        x=x,
+        frequency=frequency,
+        mode_shape=shape,
+        damping_ratio=get("damping_ratio", ("mode",)),
+        modal_mass=modal_mass,
+        key=key,
+    )
     order = arrays["order"]
     scale = 1.0 if modal_mass is None else 1.0 / np.sqrt(modal_mass[order])
 
-    def modal(name, dims, n_rows):
+    def modal(name: str, dims: tuple[str, ...], n_rows: int) -> FloatArray | None:
         arr = get(name, dims)
         if arr is None:
             return None
@@ -381,40 +448,56 @@ def from_dataset(ds: xr.Dataset, key: str = "modal_file", mass_per_length=None) 
     slope = modal("mode_slope", lxm, x.size)
     if slope is None:
         slope = spline_slopes(arrays["x"], arrays["mode_shape"])
-    station = (np.asarray(ds["influence_station"].values, float)
-               if "influence_station" in ds.coords else None)
-    influence = {}
+    station = np.asarray(ds["influence_station"].values, float) if "influence_station" in ds.coords else None
+    influence: dict[str, FloatArray] = {}
     for resp in RESPONSES:
         arr = get(f"influence_{resp}", ("lane", "influence_station", "x"))
         if arr is not None:
             influence[resp] = arr
-    pass
 
     n_lanes = arrays["mode_shape"].shape[0]
     station, influence = validate_influence(station, influence, x, n_lanes, key)
-    slopes = {}
+    slopes: dict[str, FloatArray] = {}
     for resp in influence:
         arr = get(f"influence_slope_{resp}", ("lane", "influence_station", "x"))
         if arr is not None:
-            slopes[resp] = validate_influence(station, {f"slope_{resp}": arr}, x, n_lanes,
-                                              key)[1][f"slope_{resp}"]
+            slopes[resp] = validate_influence(station, {f"slope_{resp}": arr}, x, n_lanes, key)[1][
+                f"slope_{resp}"
+            ]
     supports = _parse_numbers(ds.attrs.get("supports_m"))
-    if supports is None and _parse_numbers(ds.attrs.get("spans_m")) is not None:
-        supports = x[0] + np.concatenate([[0.0], np.cumsum(_parse_numbers(ds.attrs["spans_m"]))])
+    spans = _parse_numbers(ds.attrs.get("spans_m"))
+    if supports is None and spans is not None:
+        supports = x[0] + np.concatenate([[0.0], np.cumsum(spans)])
     if supports is None:
         supports = detect_supports(x, arrays["mode_shape"])
-    elif (supports.size < 2 or np.any(np.diff(supports) <= 0)
-          or supports[0] < x[0] - STATION_TOLERANCE or supports[-1] > x[-1] + STATION_TOLERANCE):
-        raise ScenarioError(f"{key}.supports_m", f"expected increasing supports [m] on the deck "
-                                                 f"[{x[0]:g}, {x[-1]:g}] m, got {_fmt(supports)}")
+    elif (
+        supports.size < 2
+        or np.any(np.diff(supports) <= 0)
+        or supports[0] < x[0] - STATION_TOLERANCE
+        or supports[-1] > x[-1] + STATION_TOLERANCE
+    ):
+        raise ScenarioError(
+            f"{key}.supports_m",
+            f"expected increasing supports [m] on the deck [{x[0]:g}, {x[-1]:g}] m, got {_fmt(supports)}",
+        )
     bridge = ModalBridge(
-        x=arrays["x"], frequency=arrays["frequency"], damping_ratio=arrays["damping_ratio"],
-        mode_shape=arrays["mode_shape"], mode_slope=slope,
+        x=arrays["x"],
+        frequency=arrays["frequency"],
+        damping_ratio=arrays["damping_ratio"],
+        mode_shape=arrays["mode_shape"],
+        mode_slope=slope,
         mode_moment=modal("mode_moment", lxm, x.size),
-        influence_station=station, influence=influence, influence_slope=slopes,
-        influence_mode_moment=(modal("influence_mode_moment", ("lane", "influence_station", "mode"),
-                                     station.size) if station is not None else None),
-        supports=supports, name=str(ds.attrs.get("name", "imported")), attrs=dict(ds.attrs),
+        influence_station=station,
+        influence=influence,
+        influence_slope=slopes,
+        influence_mode_moment=(
+            modal("influence_mode_moment", ("lane", "influence_station", "mode"), station.size)
+            if station is not None
+            else None
+        ),
+        supports=supports,
+        name=str(ds.attrs.get("name", "imported")),
+        attrs=dict(ds.attrs),
     )
     if bridge.influence_mode_moment is None:
         if mass_per_length is None:

@@ -23,8 +23,9 @@ interpolants (cubic Hermite φ, linear I_M), which they integrate exactly.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from bridgevbi.bridge.modal import ModalBridge, _fmt
+from bridgevbi.bridge.modal import FloatArray, IntArray, ModalBridge, _fmt
 from bridgevbi.errors import InputWarning, ScenarioError, warn_input
 
 #: Largest |∫ m φ_n φ_k ds − δ_nk| accepted for a mass per length used in eq. (3).  The
@@ -49,7 +50,7 @@ def warn_modal(key: str, message: str) -> None:
     warn_input(key, message, ModalModelWarning)
 
 
-def _gauss_rule(x):
+def _gauss_rule(x: FloatArray) -> tuple[FloatArray, FloatArray, IntArray, FloatArray]:
     """Gauss–Legendre points (4 per interval of ``x``): positions s, weights, interval i,
     local coordinate t in (0, 1)."""
     g, gw = np.polynomial.legendre.leggauss(4)
@@ -61,7 +62,7 @@ def _gauss_rule(x):
     return s, w, i, np.tile(t, h.size)
 
 
-def _span_index(bridge: ModalBridge, s) -> tuple[np.ndarray, int]:
+def _span_index(bridge: ModalBridge, s: FloatArray) -> tuple[IntArray, int]:
     """Span of each position ``s`` and the number of spans (one when supports unknown)."""
     if bridge.supports is None or bridge.supports.size < 2:
         return np.zeros(np.size(s), dtype=int), 1
@@ -69,7 +70,7 @@ def _span_index(bridge: ModalBridge, s) -> tuple[np.ndarray, int]:
     return np.clip(np.searchsorted(bridge.supports, s, side="right") - 1, 0, n - 1), n
 
 
-def orthonormality_residual(bridge: ModalBridge, mass_per_span) -> float:
+def orthonormality_residual(bridge: ModalBridge, mass_per_span: ArrayLike) -> float:
     """max |∫ m φ_n φ_k ds − δ_nk| over the mode pairs of lane 0 (eq. 4), ``mass_per_span``
     [kg/m] one value per span (or one)."""
     s, w, _, _ = _gauss_rule(bridge.x)
@@ -80,7 +81,7 @@ def orthonormality_residual(bridge: ModalBridge, mass_per_span) -> float:
     return float(np.abs(gram - np.eye(bridge.n_modes)).max())
 
 
-def infer_mass_per_length(bridge: ModalBridge) -> np.ndarray:
+def infer_mass_per_length(bridge: ModalBridge) -> FloatArray:
     """Mass per length [kg/m], one per span (or one), from eq. (4) by least squares over
     the mode pairs n ≤ k of lane 0; one value for the deck when the pairs cannot tell the
     spans apart."""
@@ -89,8 +90,7 @@ def infer_mass_per_length(bridge: ModalBridge) -> np.ndarray:
     phi = bridge.shape_at(0, s)
     iu = np.triu_indices(bridge.n_modes)
     # column p: ∫ over span p of φ_n φ_k, for every pair
-    a = np.stack([((phi * (w * (span == p))[:, None]).T @ phi)[iu] for p in range(n_spans)],
-                 axis=1)
+    a = np.stack([((phi * (w * (span == p))[:, None]).T @ phi)[iu] for p in range(n_spans)], axis=1)
     target = np.eye(bridge.n_modes)[iu]
     sol, _, rank, _ = np.linalg.lstsq(a, target, rcond=None)
     if rank < n_spans:
@@ -98,8 +98,9 @@ def infer_mass_per_length(bridge: ModalBridge) -> np.ndarray:
     return np.asarray(sol, float)
 
 
-def with_moments_from_influence(bridge: ModalBridge, mass_per_length=None,
-                                key: str = "bridge.modal_file") -> ModalBridge:
+def with_moments_from_influence(
+    bridge: ModalBridge, mass_per_length: ArrayLike | None = None, key: str = "bridge.modal_file"
+) -> ModalBridge:
     """Add the modal moments μ_n at the influence stations from the moment influence lines
     (eq. 3) to a model that has no moment shapes.
 
@@ -115,13 +116,18 @@ def with_moments_from_influence(bridge: ModalBridge, mass_per_length=None,
     mkey = f"{key}.mass_per_length"
     lanes_equal = all(
         np.allclose(bridge.mode_shape[k], bridge.mode_shape[0], rtol=1e-9, atol=0)
-        and np.allclose(bridge.influence["bending_moment"][k],
-                        bridge.influence["bending_moment"][0], rtol=1e-9, atol=0)
-        for k in range(1, bridge.n_lanes))
+        and np.allclose(
+            bridge.influence["bending_moment"][k], bridge.influence["bending_moment"][0], rtol=1e-9, atol=0
+        )
+        for k in range(1, bridge.n_lanes)
+    )
     if not lanes_equal:
-        raise ScenarioError(f"{key}.mode_moment", "moments from influence lines alone need a "
-                            "beam-like model (every lane with the same ordinates); this one has "
-                            "lanes that differ: give the moment shapes (mode_moment)")
+        raise ScenarioError(
+            f"{key}.mode_moment",
+            "moments from influence lines alone need a "
+            "beam-like model (every lane with the same ordinates); this one has "
+            "lanes that differ: give the moment shapes (mode_moment)",
+        )
     _, n_spans = _span_index(bridge, bridge.x)
     if mass_per_length is None:
         mass = infer_mass_per_length(bridge)
@@ -131,35 +137,46 @@ def with_moments_from_influence(bridge: ModalBridge, mass_per_length=None,
         if mass.size == 1:
             mass = np.repeat(mass, n_spans)
         if mass.shape != (n_spans,) or not np.all(np.isfinite(mass)):
-            raise ScenarioError(mkey, f"expected one value or one per span ({n_spans}) [kg/m], "
-                                      f"got {np.asarray(mass_per_length).tolist()}")
+            raise ScenarioError(
+                mkey,
+                f"expected one value or one per span ({n_spans}) [kg/m], "
+                f"got {np.asarray(mass_per_length).tolist()}",
+            )
         source = "given"
     residual = orthonormality_residual(bridge, mass)
     if np.any(mass <= 0) or not residual <= ORTHONORMALITY_TOLERANCE:
-        text = (f"with m = {_fmt(mass)} kg/m ({source}, one per span) the modes are orthonormal "
-                f"only to {residual:.2g} (max |phi^T M phi - I|, tolerance "
-                f"{ORTHONORMALITY_TOLERANCE:g})")
+        text = (
+            f"with m = {_fmt(mass)} kg/m ({source}, one per span) the modes are orthonormal "
+            f"only to {residual:.2g} (max |phi^T M phi - I|, tolerance "
+            f"{ORTHONORMALITY_TOLERANCE:g})"
+        )
         if mass_per_length is None:
-            raise ScenarioError(f"{key}.mode_moment", f"moments from influence lines need the "
-                                f"mass per length, and {text}; give the moment shapes "
-                                "(mode_moment) or mass_per_length")
+            raise ScenarioError(
+                f"{key}.mode_moment",
+                f"moments from influence lines need the "
+                f"mass per length, and {text}; give the moment shapes "
+                "(mode_moment) or mass_per_length",
+            )
         warn_modal(mkey, f"{text}; the recovered moments are as uncertain")
     s, w, i, t = _gauss_rule(bridge.x)
     span, _ = _span_index(bridge, s)
-    phi = bridge.shape_at(0, s)                                 # (n_s, n_modes)
-    table = bridge.influence["bending_moment"][0]               # (n_infl, n_x)
-    il = table[:, i] * (1.0 - t) + table[:, i + 1] * t          # linear, as the model defines it
+    phi = bridge.shape_at(0, s)  # (n_s, n_modes)
+    table = bridge.influence["bending_moment"][0]  # (n_infl, n_x)
+    il = table[:, i] * (1.0 - t) + table[:, i + 1] * t  # linear, as the model defines it
     mu = -(bridge.circular_frequency**2) * ((il * (w * mass[span])) @ phi)
     attrs = dict(bridge.attrs)
-    attrs.update({"mass_per_length_kg_m": ",".join(f"{v:.10g}" for v in mass),
-                  "mass_per_length_source": source,
-                  "moment_recovery": "modal moments at the influence stations from the moment "
-                                     "influence lines, mu_n = -omega_n^2 int I_M m phi_n ds"})
-    return bridge.replace(influence_mode_moment=np.repeat(mu[None], bridge.n_lanes, axis=0),
-                          attrs=attrs)
+    attrs.update(
+        {
+            "mass_per_length_kg_m": ",".join(f"{v:.10g}" for v in mass),
+            "mass_per_length_source": source,
+            "moment_recovery": "modal moments at the influence stations from the moment "
+            "influence lines, mu_n = -omega_n^2 int I_M m phi_n ds",
+        }
+    )
+    return bridge.replace(influence_mode_moment=np.repeat(mu[None], bridge.n_lanes, axis=0), attrs=attrs)
 
 
-def check_normalisation(x, mode_shape, key: str, modal_mass_given: bool) -> None:
+def check_normalisation(x: FloatArray, mode_shape: FloatArray, key: str, modal_mass_given: bool) -> None:
     """Warn when the shapes imply an implausible mass per length.
 
     A mass-normalised shape of a deck of length L and mass m per length has
@@ -173,7 +190,13 @@ def check_normalisation(x, mode_shape, key: str, modal_mass_given: bool) -> None
         implied = float(np.median(2.0 / (length * peak**2)))
     lo, hi = PLAUSIBLE_MASS_PER_LENGTH
     if not lo <= implied <= hi:
-        hint = ("check modal_mass (in kg) and the shapes' scaling" if modal_mass_given else
-                "are they mass-normalised? if not, give modal_mass")
-        warn_modal(key, f"the mode shapes imply a mass per length of {implied:.3g} kg/m "
-                        f"(2/(L max phi^2)), outside {lo:g}..{hi:g} kg/m: {hint}")
+        hint = (
+            "check modal_mass (in kg) and the shapes' scaling"
+            if modal_mass_given
+            else "are they mass-normalised? if not, give modal_mass"
+        )
+        warn_modal(
+            key,
+            f"the mode shapes imply a mass per length of {implied:.3g} kg/m "
+            f"(2/(L max phi^2)), outside {lo:g}..{hi:g} kg/m: {hint}",
+        )

@@ -6,7 +6,14 @@
   name the key, and finite numbers only.
 """
 
-from bridgevbi.config.loading import load_scenario, read_yaml_checked
-from bridgevbi.config.schema import load_schema, validate_against_schema
+from bridgevbi._lazy import lazy_exports
 
-__all__ = ["load_schema", "load_scenario", "read_yaml_checked", "validate_against_schema"]
+__getattr__, __dir__, __all__ = lazy_exports(
+    __name__,
+    {
+        "load_scenario": ".loading",
+        "load_schema": ".schema",
+        "read_yaml_checked": ".loading",
+        "validate_against_schema": ".schema",
+    },
+)

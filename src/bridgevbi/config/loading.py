@@ -11,8 +11,11 @@ features, files) is checked by the module that uses it.  Every problem raises
 from __future__ import annotations
 
 import copy
+import os
 import re
+from collections.abc import Hashable
 from pathlib import Path
+from typing import Any
 
 import yaml
 
@@ -24,25 +27,32 @@ class _Loader(yaml.SafeLoader):
     """YAML 1.2 style numbers: PyYAML (YAML 1.1) reads ``8.3e9`` or ``1e-5`` as strings.
     A key given twice in one mapping is an error (PyYAML would keep the last silently)."""
 
-    def construct_mapping(self, node, deep=False):
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Hashable, Any]:
         seen = set()
         for key_node, _ in node.value:
             key = self.construct_object(key_node, deep=deep)
             if key in seen:
                 raise yaml.constructor.ConstructorError(
-                    None, None, f"key {key!r} is given twice in one mapping (line "
-                    f"{key_node.start_mark.line + 1}); keep one", key_node.start_mark)
+                    None,
+                    None,
+                    f"key {key!r} is given twice in one mapping (line "
+                    f"{key_node.start_mark.line + 1}); keep one",
+                    key_node.start_mark,
+                )
             seen.add(key)
         return super().construct_mapping(node, deep=deep)
 
 
 _Loader.add_implicit_resolver(
     "tag:yaml.org,2002:float",
-    re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
+    re.compile(
+        r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
     |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
     |\.[0-9_]+(?:[eE][-+]?[0-9]+)?
     |[-+]?\.(?:inf|Inf|INF)
-    |\.(?:nan|NaN|NAN))$""", re.X),
+    |\.(?:nan|NaN|NAN))$""",
+        re.X,
+    ),
     list("-+0123456789."),
 )
 
@@ -50,7 +60,7 @@ _Loader.add_implicit_resolver(
 _FLOAT_RE = re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$")
 
 
-def coerce_numbers(obj):
+def coerce_numbers(obj: Any) -> Any:
     """Exponent numbers that a YAML 1.1 loader left as strings ("8.0e9") made floats, in
     nested dicts and lists (for configs read by other tools, e.g. Snakemake)."""
     if isinstance(obj, dict):
@@ -62,7 +72,7 @@ def coerce_numbers(obj):
     return obj
 
 
-def read_yaml(path) -> object:
+def read_yaml(path: str | os.PathLike[str]) -> object:
     """Parse a YAML file, reading exponent numbers such as ``2.87e9`` as floats.
 
     Raises
@@ -76,12 +86,12 @@ def read_yaml(path) -> object:
         return yaml.load(fh, Loader=_Loader)
 
 
-def one_line(text: str) -> str:
+def one_line(text: object) -> str:
     """A multi-line message (YAML parser, file back-ends) as one line."""
     return " ".join(str(text).split())
 
 
-def read_yaml_checked(path, key: str) -> object:
+def read_yaml_checked(path: str | os.PathLike[str], key: str) -> object:
     """:func:`read_yaml` whose failures are one-line :class:`ScenarioError` naming ``key``."""
     path = Path(path)
     if not path.is_file():
@@ -94,7 +104,7 @@ def read_yaml_checked(path, key: str) -> object:
         raise ScenarioError(key, f"{path} is not valid YAML: {one_line(exc)}") from None
 
 
-def read_mapping(source, key: str) -> tuple[dict, Path]:
+def read_mapping(source: object, key: str) -> tuple[dict[str, Any], Path]:
     """A configuration given as a mapping or as the path of a YAML file, as a deep copy,
     with the folder its relative paths refer to; errors name ``key``."""
     if isinstance(source, (str, Path)):
@@ -111,7 +121,7 @@ def read_mapping(source, key: str) -> tuple[dict, Path]:
     return data, base
 
 
-def load_scenario(scenario) -> tuple[dict, Path]:
+def load_scenario(scenario: dict[str, Any] | str | Path) -> tuple[dict[str, Any], Path]:
     """The scenario as a validated dict and the folder relative paths refer to.
 
     Parameters

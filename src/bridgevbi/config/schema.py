@@ -13,22 +13,26 @@ import copy
 import difflib
 import json
 import math
+from collections.abc import Iterable, Mapping
 from functools import lru_cache
 from importlib import resources
+from typing import Any, cast
 
 import jsonschema
+from jsonschema.exceptions import ValidationError
 
 from bridgevbi.errors import ScenarioError
 
 
 @lru_cache(maxsize=4)
-def load_schema(name: str = "scenario") -> dict:
+def load_schema(name: str = "scenario") -> dict[str, Any]:
     """A JSON Schema shipped with the package."""
-    text = resources.files("bridgevbi.config").joinpath("schemas", f"{name}.schema.json").read_text()
-    return json.loads(text)
+    text = resources.files("bridgevbi.config").joinpath("schemas").joinpath(f"{name}.schema.json").read_text()
+    schema: dict[str, Any] = json.loads(text)
+    return schema
 
 
-def format_path(path) -> str:
+def format_path(path: Iterable[object]) -> str:
     """``['vehicles', 0, 'speed']`` → ``vehicles[0].speed``."""
     out = ""
     for part in path:
@@ -39,25 +43,27 @@ def format_path(path) -> str:
     return out
 
 
-def _finite_number(checker, instance) -> bool:
+def _finite_number(checker: object, instance: object) -> bool:
     # JSON has no NaN or infinity, and `minimum`/`maximum` comparisons with NaN are
     # false, so a NaN would pass every range check: a number must be finite
-    return (isinstance(instance, (int, float)) and not isinstance(instance, bool)
-            and math.isfinite(instance))
+    return isinstance(instance, (int, float)) and not isinstance(instance, bool) and math.isfinite(instance)
 
 
-def _finite_integer(checker, instance) -> bool:
-    return _finite_number(checker, instance) and float(instance).is_integer()
+def _finite_integer(checker: object, instance: object) -> bool:
+    # a finite number is an int or a float (the check before the `and`)
+    return _finite_number(checker, instance) and float(cast(float, instance)).is_integer()
 
 
 #: Draft 2020-12 in which "number" and "integer" are finite.
 FiniteValidator = jsonschema.validators.extend(
     jsonschema.Draft202012Validator,
     type_checker=jsonschema.Draft202012Validator.TYPE_CHECKER.redefine_many(
-        {"number": _finite_number, "integer": _finite_integer}))
+        {"number": _finite_number, "integer": _finite_integer}
+    ),
+)
 
 
-def _deepest(error):
+def _deepest(error: ValidationError) -> ValidationError:
     """The sub-error that says what is wrong, for errors of ``oneOf``/``anyOf`` (whose own
     message, "is not valid under any of the given schemas", names neither key nor value)."""
     while error.context:
@@ -67,14 +73,14 @@ def _deepest(error):
     return error
 
 
-def _describe_value(value) -> str:
+def _describe_value(value: object) -> str:
     if isinstance(value, float) and not math.isfinite(value):
         return str(value)
     text = repr(value)
     return text if len(text) <= 60 else text[:57] + "..."
 
 
-def validate_against_schema(data, schema: dict, root: str = "") -> None:
+def validate_against_schema(data: object, schema: Mapping[str, Any], root: str = "") -> None:
     """Raise ScenarioError for the first (most specific) schema violation.
 
     The error names the full key path (``root`` first) and says what is expected: the
@@ -106,13 +112,13 @@ def validate_against_schema(data, schema: dict, root: str = "") -> None:
     raise ScenarioError(format_path(path) or "scenario", detail)
 
 
-def schema_default(name: str, dotted: str) -> object:
+def schema_default(name: str, dotted: str) -> Any:
     """The ``default`` of key ``dotted`` (``"solver.tolerance"``, ``"vehicles.lane"``) in the
     schema ``name``, looked up through ``properties`` and, for list entries, ``items``.
 
     The schemas are the one place defaults are written; code that fills a missing key reads
     them here.  A key without a default raises :class:`KeyError` (a programming error, not
-    an input error).
+    an input error).  The value is a JSON value (typed ``Any``: its type is the schema's).
     """
     node = load_schema(name)
     for part in dotted.split("."):

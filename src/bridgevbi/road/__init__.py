@@ -9,10 +9,29 @@
   built from a scenario's ``road`` section.
 """
 
-from bridgevbi.road.features import feature_elevation
-from bridgevbi.road.iso8608 import ISO8608_CLASSES, generate_roughness, iso8608_psd
-from bridgevbi.road.profile import RoadProfile, build_road_profile
-from bridgevbi.road.stored import read_realizations
+from typing import TYPE_CHECKING
 
-__all__ = ["ISO8608_CLASSES", "RoadProfile", "build_road_profile", "feature_elevation",
-           "generate_roughness", "iso8608_psd", "read_realizations"]
+from bridgevbi._lazy import lazy_exports
+
+if TYPE_CHECKING:
+    # the lazy names below as a type checker sees them (nothing is imported at run time)
+    from bridgevbi.road.features import feature_elevation as feature_elevation
+    from bridgevbi.road.iso8608 import ISO8608_CLASSES as ISO8608_CLASSES
+    from bridgevbi.road.iso8608 import generate_roughness as generate_roughness
+    from bridgevbi.road.iso8608 import iso8608_psd as iso8608_psd
+    from bridgevbi.road.profile import RoadProfile as RoadProfile
+    from bridgevbi.road.profile import build_road_profile as build_road_profile
+    from bridgevbi.road.stored import read_realizations as read_realizations
+
+__getattr__, __dir__, __all__ = lazy_exports(
+    __name__,
+    {
+        "ISO8608_CLASSES": ".iso8608",
+        "RoadProfile": ".profile",
+        "build_road_profile": ".profile",
+        "feature_elevation": ".features",
+        "generate_roughness": ".iso8608",
+        "iso8608_psd": ".iso8608",
+        "read_realizations": ".stored",
+    },
+)

@@ -56,16 +56,19 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from bridgevbi.errors import ScenarioError
-from bridgevbi.validate import describe, number
+from bridgevbi.validate import describe, integer, number
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.intp]
 
 #: ISO 8608 road classes: geometric-mean displacement PSD :math:`G_d(n_0)` [m^3].
-ISO8608_CLASSES: dict[str, float] = {
-    letter: 16e-6 * 4.0**k for k, letter in enumerate("ABCDEFGH")
-}
+ISO8608_CLASSES: dict[str, float] = {letter: 16e-6 * 4.0**k for k, letter in enumerate("ABCDEFGH")}
 
 
 #: Reference spatial frequency :math:`n_0` of ISO 8608 [cycles/m].
@@ -93,15 +96,13 @@ _MAX_FFT_SIZE = 2**24
 _ROUGHNESS_KEYS = ("class", "seed", "band", "waviness", "gd_n0")
 
 
-def _road_class(value, key: str) -> float:
+def _road_class(value: object, key: str) -> float:
     if isinstance(value, str) and value.strip().upper() in ISO8608_CLASSES:
         return ISO8608_CLASSES[value.strip().upper()]
-    raise ScenarioError(
-        key, f"expected an ISO 8608 class letter A to H, got {describe(value)}"
-    )
+    raise ScenarioError(key, f"expected an ISO 8608 class letter A to H, got {describe(value)}")
 
 
-def _band(value, key: str) -> tuple[float, float]:
+def _band(value: object, key: str) -> tuple[float, float]:
     expected = "expected two increasing positive numbers [cycles/m], e.g. [0.01, 10]"
     if isinstance(value, (str, bytes, Mapping)) or not isinstance(value, (Sequence, np.ndarray)):
         raise ScenarioError(key, f"{expected}, got {describe(value)}")
@@ -114,13 +115,11 @@ def _band(value, key: str) -> tuple[float, float]:
     return low, high
 
 
-def _seed(value, key: str) -> int:
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or value < 0:
-        raise ScenarioError(key, f"expected a non-negative integer seed, got {describe(value)}")
-    return int(value)
+def _seed(value: object, key: str) -> int:
+    return integer(value, key, "a non-negative integer seed", low=0)
 
 
-def _generator(rng, key: str) -> np.random.Generator:
+def _generator(rng: object, key: str) -> np.random.Generator:
     if not isinstance(rng, np.random.Generator):
         raise ScenarioError(
             key,
@@ -130,7 +129,7 @@ def _generator(rng, key: str) -> np.random.Generator:
     return rng
 
 
-def iso8608_psd(spatial_frequency, gd_n0, waviness=2.0) -> np.ndarray:
+def iso8608_psd(spatial_frequency: ArrayLike, gd_n0: float, waviness: float = 2.0) -> FloatArray:
     """ISO 8608 one-sided displacement PSD.
 
     Parameters
@@ -152,9 +151,7 @@ def iso8608_psd(spatial_frequency, gd_n0, waviness=2.0) -> np.ndarray:
     try:
         n = np.asarray(spatial_frequency, dtype=float)
     except (TypeError, ValueError):
-        raise ScenarioError(
-            "spatial_frequency", "expected positive numbers [cycles/m]"
-        ) from None
+        raise ScenarioError("spatial_frequency", "expected positive numbers [cycles/m]") from None
     if not np.all(np.isfinite(n)) or np.any(n <= 0.0):
         raise ScenarioError("spatial_frequency", "expected positive finite numbers [cycles/m]")
     return gd * (n / REFERENCE_SPATIAL_FREQUENCY) ** (-w)
@@ -179,22 +176,25 @@ class RoughnessComponents:
         :math:`1/\\Delta n = M \\Delta x` [m], the FFT length times the grid spacing.
     """
 
-    frequency: np.ndarray
-    amplitude: np.ndarray
-    phase: np.ndarray
+    frequency: FloatArray
+    amplitude: FloatArray
+    phase: FloatArray
     period: float
 
 
-def _grid(x_start: float, x_end: float, dx: float) -> np.ndarray:
+def _grid(x_start: float, x_end: float, dx: float) -> FloatArray:
     # Cover [x_start, x_end]; a span that is a whole number of steps up to rounding must
     # not get an extra point past x_end.
     steps = (x_end - x_start) / dx
     nearest = round(steps)
     n_steps = nearest if abs(steps - nearest) <= 1e-9 * max(1.0, steps) else math.ceil(steps)
-    return x_start + dx * np.arange(max(int(n_steps), 1) + 1)
+    # (float × integer array: float64, which numpy's stubs widen to any floating type)
+    return cast(FloatArray, x_start + dx * np.arange(max(int(n_steps), 1) + 1))
 
 
-def _roughness_parameters(road_class, gd_n0, band, waviness, dx, key: str, dx_key: str):
+def _roughness_parameters(
+    road_class: object, gd_n0: object, band: object, waviness: object, dx: object, key: str, dx_key: str
+) -> tuple[float, tuple[float, float], float, float]:
     if (road_class is None) == (gd_n0 is None):
         raise ScenarioError(
             f"{key}.class" if key else "road_class",
@@ -232,23 +232,30 @@ def _fft_size(n_points: int, dx: float, band: tuple[float, float], key: str) -> 
     return size
 
 
-def _components(n_points, dx, gd, band, w, rng, key
-                ) -> tuple[int, np.ndarray, RoughnessComponents]:
+def _components(
+    n_points: int,
+    dx: float,
+    gd: float,
+    band: tuple[float, float],
+    w: float,
+    rng: np.random.Generator,
+    key: str,
+) -> tuple[int, IntArray, RoughnessComponents]:
     size = _fft_size(n_points, dx, band, key)
     dn = 1.0 / (size * dx)
     k = np.arange(1, size // 2)  # DC and Nyquist bins excluded, see module docstring
-    freq = k * dn
+    freq = cast(FloatArray, k * dn)  # float64, as in _grid
     inside = (freq >= band[0]) & (freq <= band[1])
     k, freq = k[inside], freq[inside]
     amplitude = np.sqrt(2.0 * gd * (freq / REFERENCE_SPATIAL_FREQUENCY) ** (-w) * dn)
     phase = rng.uniform(0.0, 2.0 * np.pi, size=freq.size)
-    comps = RoughnessComponents(frequency=freq, amplitude=amplitude, phase=phase,
-                                period=size * dx)
+    comps = RoughnessComponents(frequency=freq, amplitude=amplitude, phase=phase, period=size * dx)
     return size, k, comps
 
 
-def _synthesise(size: int, k: np.ndarray, comps: RoughnessComponents, x_start: float,
-                n_points: int) -> np.ndarray:
+def _synthesise(
+    size: int, k: IntArray, comps: RoughnessComponents, x_start: float, n_points: int
+) -> FloatArray:
     # irfft sums cos(2 pi k j / M + phi_k) over j = 0..M-1, i.e. relative to x_start; the
     # phases are referred to x = 0, so shift them by 2 pi n_k x_start (reduced mod 1 cycle
     # before multiplying by 2 pi, to keep full precision for large |x_start|).
@@ -258,18 +265,26 @@ def _synthesise(size: int, k: np.ndarray, comps: RoughnessComponents, x_start: f
     return np.fft.irfft(spectrum, n=size)[:n_points]
 
 
-def _span(x_start, x_end, key_start="x_start", key_end="x_end") -> tuple[float, float]:
+def _span(
+    x_start: object, x_end: object, key_start: str = "x_start", key_end: str = "x_end"
+) -> tuple[float, float]:
     a = number(x_start, key_start, "m")
     b = number(x_end, key_end, "m")
     if b <= a:
-        raise ScenarioError(key_end, f"expected a number greater than {key_start} = {a:g} [m], "
-                                     f"got {x_end!r}")
+        raise ScenarioError(key_end, f"expected a number greater than {key_start} = {a:g} [m], got {x_end!r}")
     return a, b
 
 
-def roughness_components(x_start, x_end, rng, road_class=None, gd_n0=None,
-                         band=DEFAULT_BAND, waviness=2.0, dx=DEFAULT_GRID_SPACING
-                         ) -> RoughnessComponents:
+def roughness_components(
+    x_start: float,
+    x_end: float,
+    rng: np.random.Generator,
+    road_class: str | None = None,
+    gd_n0: float | None = None,
+    band: Sequence[float] = DEFAULT_BAND,
+    waviness: float = 2.0,
+    dx: float = DEFAULT_GRID_SPACING,
+) -> RoughnessComponents:
     """Cosine components that :func:`generate_roughness` sums for the same arguments.
 
     Drawing from an identically seeded `rng` gives the same phases as
@@ -292,9 +307,16 @@ def roughness_components(x_start, x_end, rng, road_class=None, gd_n0=None,
     return comps
 
 
-def generate_roughness(x_start, x_end, rng, road_class=None, gd_n0=None,
-                       band=DEFAULT_BAND, waviness=2.0, dx=DEFAULT_GRID_SPACING
-                       ) -> tuple[np.ndarray, np.ndarray]:
+def generate_roughness(
+    x_start: float,
+    x_end: float,
+    rng: np.random.Generator,
+    road_class: str | None = None,
+    gd_n0: float | None = None,
+    band: Sequence[float] = DEFAULT_BAND,
+    waviness: float = 2.0,
+    dx: float = DEFAULT_GRID_SPACING,
+) -> tuple[FloatArray, FloatArray]:
     """Draw one ISO 8608 roughness realisation on a uniform grid.
 
     Parameters

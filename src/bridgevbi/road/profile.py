@@ -22,11 +22,15 @@ All invalid input raises :class:`bridgevbi.errors.ScenarioError` naming the offe
 
 from __future__ import annotations
 
+import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any, TypeAlias
 
 import numpy as np
+from numpy.typing import ArrayLike
 
+from bridgevbi.config.schema import schema_default
 from bridgevbi.errors import ScenarioError
 from bridgevbi.road.features import (
     _check_feature_on_grid,
@@ -40,6 +44,8 @@ from bridgevbi.road.iso8608 import (
     DEFAULT_BAND,
     DEFAULT_GRID_SPACING,
     ISO8608_CLASSES,
+    FloatArray,
+    IntArray,
     _band,
     _components,
     _generator,
@@ -51,9 +57,19 @@ from bridgevbi.road.iso8608 import (
     _synthesise,
 )
 from bridgevbi.road.stored import StoredRoughness, _parse_stored_roughness, _stored_grid
-from bridgevbi.validate import check_keys, describe, mapping, number
+from bridgevbi.validate import check_keys, describe, integer, mapping, number
 
 _ROAD_KEYS = ("roughness", "lanes_correlated", "features", "tyre_patch_length", "grid_spacing")
+
+#: The scenario schema's defaults: lanes with independent roughness, and the ISO 8608
+#: waviness w [-] (also that of a roughness given as a class letter).
+_DEFAULT_LANES_CORRELATED = schema_default("scenario", "road.lanes_correlated")
+_DEFAULT_WAVINESS = number(
+    schema_default("scenario", "road.roughness.waviness"), "road.roughness.waviness", "-", positive=True
+)
+
+#: A parsed ISO 8608 roughness: G_d(n0) [m^3], band (n_l, n_u) [cycles/m], waviness [-], seed.
+_IsoRoughness: TypeAlias = tuple[float, tuple[float, float], float, int | None]
 
 
 @dataclass(frozen=True, eq=False)
@@ -74,10 +90,10 @@ class RoadProfile:
     positions outside ``[x[0], x[-1]]`` rather than invent road there.
     """
 
-    x: np.ndarray
-    elevation: np.ndarray
+    x: FloatArray
+    elevation: FloatArray
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         x = np.array(self.x, dtype=float)
         e = np.array(self.elevation, dtype=float)
         if x.ndim != 1 or x.size < 2:
@@ -85,8 +101,7 @@ class RoadProfile:
         if e.ndim == 1:
             e = e[np.newaxis, :]
         if e.ndim != 2 or e.shape[1] != x.size or e.shape[0] < 1:
-            raise ValueError(f"RoadProfile.elevation must have shape (n_lanes, {x.size}), "
-                             f"got {e.shape}")
+            raise ValueError(f"RoadProfile.elevation must have shape (n_lanes, {x.size}), got {e.shape}")
         if not (np.all(np.isfinite(x)) and np.all(np.isfinite(e))):
             raise ValueError("RoadProfile.x and elevation must be finite")
         steps = np.diff(x)
@@ -108,9 +123,12 @@ class RoadProfile:
         """Number of lanes."""
         return int(self.elevation.shape[0])
 
-    def _segments(self, lane: int, positions):
-        if isinstance(lane, (bool, np.bool_)) or not isinstance(lane, (int, np.integer)) \
-                or not 0 <= lane < self.n_lanes:
+    def _segments(self, lane: int, positions: ArrayLike) -> tuple[FloatArray, IntArray, FloatArray]:
+        if (
+            isinstance(lane, (bool, np.bool_))
+            or not isinstance(lane, (int, np.integer))
+            or not 0 <= lane < self.n_lanes
+        ):
             raise IndexError(f"lane {lane!r} out of range 0..{self.n_lanes - 1}")
         p = np.asarray(positions, dtype=float)
         dx = self.dx
@@ -119,14 +137,12 @@ class RoadProfile:
         # Tolerate rounding at the ends (e.g. x_end computed elsewhere as L + approach).
         tol = 1e-6
         if np.any(~np.isfinite(u)) or np.any(u < -tol) or np.any(u > n - 1 + tol):
-            raise ValueError(
-                f"positions outside the road profile [{self.x[0]:g}, {self.x[-1]:g}] m"
-            )
+            raise ValueError(f"positions outside the road profile [{self.x[0]:g}, {self.x[-1]:g}] m")
         u = np.clip(u, 0.0, n - 1)
         i = np.minimum(np.floor(u).astype(np.intp), n - 2)
         return self.elevation[lane], i, u - i
 
-    def elevation_at(self, lane: int, positions) -> np.ndarray:
+    def elevation_at(self, lane: int, positions: ArrayLike) -> FloatArray:
         """Elevation by linear interpolation.
 
         Parameters
@@ -144,7 +160,7 @@ class RoadProfile:
         e, i, t = self._segments(lane, positions)
         return e[i] + t * (e[i + 1] - e[i])
 
-    def slope_at(self, lane: int, positions) -> np.ndarray:
+    def slope_at(self, lane: int, positions: ArrayLike) -> FloatArray:
         """Slope dr/dx of the piecewise-linear interpolant.
 
         At a grid point the slope of the segment to its right is returned (to its left at
@@ -166,7 +182,9 @@ class RoadProfile:
         return (e[i + 1] - e[i]) / self.dx
 
 
-def _parse_roughness(spec, key: str, base_dir=None):
+def _parse_roughness(
+    spec: object, key: str, base_dir: str | os.PathLike[str] | None = None
+) -> _IsoRoughness | StoredRoughness | None:
     """Return None (no roughness), (gd_n0, band, waviness, seed) or, for a mapping with
     ``file``, the :class:`StoredRoughness` it names."""
     if spec is None or (isinstance(spec, str) and spec.strip().lower() == "none"):
@@ -174,30 +192,35 @@ def _parse_roughness(spec, key: str, base_dir=None):
     if isinstance(spec, str):
         if spec.strip().upper() not in ISO8608_CLASSES:
             raise ScenarioError(
-                key, f"expected 'none', an ISO 8608 class letter A to H or a mapping, "
-                     f"got {spec!r}",
+                key,
+                f"expected 'none', an ISO 8608 class letter A to H or a mapping, got {spec!r}",
             )
-        return ISO8608_CLASSES[spec.strip().upper()], DEFAULT_BAND, 2.0, None
+        return ISO8608_CLASSES[spec.strip().upper()], DEFAULT_BAND, _DEFAULT_WAVINESS, None
     spec = mapping(spec, key, "'none', an ISO 8608 class letter A to H or a mapping")
     if "file" in spec:
         return _parse_stored_roughness(spec, key, base_dir)
     check_keys(spec, _ROUGHNESS_KEYS, key)
     if ("class" in spec) == ("gd_n0" in spec):
-        raise ScenarioError(f"{key}.class", "expected exactly one of 'class' (A to H) or "
-                                            "'gd_n0' [m^3]")
+        raise ScenarioError(f"{key}.class", "expected exactly one of 'class' (A to H) or 'gd_n0' [m^3]")
     if "class" in spec:
         gd = _road_class(spec["class"], f"{key}.class")
     else:
         gd = number(spec["gd_n0"], f"{key}.gd_n0", "m^3", positive=True)
     band = _band(spec.get("band", DEFAULT_BAND), f"{key}.band")
-    w = number(spec.get("waviness", 2.0), f"{key}.waviness", "-", positive=True)
+    w = number(spec.get("waviness", _DEFAULT_WAVINESS), f"{key}.waviness", "-", positive=True)
     seed = _seed(spec["seed"], f"{key}.seed") if spec.get("seed") is not None else None
     return gd, band, w, seed
 
 
-def build_road_profile(road: dict | None, n_lanes: int, x_start: float, x_end: float,
-                       rng: np.random.Generator, base_dir=None, key: str = "road"
-                       ) -> RoadProfile:
+def build_road_profile(
+    road: Mapping[str, Any] | None,
+    n_lanes: int,
+    x_start: float,
+    x_end: float,
+    rng: np.random.Generator | None,
+    base_dir: str | os.PathLike[str] | None = None,
+    key: str = "road",
+) -> RoadProfile:
     """Build the road profile of every lane from a scenario's ``road`` mapping.
 
     Parameters
@@ -236,10 +259,7 @@ def build_road_profile(road: dict | None, n_lanes: int, x_start: float, x_end: f
         road = {}
     road = mapping(road, key, "a mapping")
     check_keys(road, _ROAD_KEYS, key)
-    if isinstance(n_lanes, (bool, np.bool_)) or not isinstance(n_lanes, (int, np.integer)) \
-            or n_lanes < 1:
-        raise ScenarioError("n_lanes", f"expected a positive integer, got {describe(n_lanes)}")
-    n_lanes = int(n_lanes)
+    n_lanes = integer(n_lanes, "n_lanes", "a positive integer", low=1)
     a, b = _span(x_start, x_end)
     spacing = road.get("grid_spacing")
     rkey = f"{key}.roughness"
@@ -251,29 +271,32 @@ def build_road_profile(road: dict | None, n_lanes: int, x_start: float, x_end: f
         part, dx = _stored_grid(stored, a, b, spacing, key)
         x = np.array(stored.x[part])
     else:
-        dx = number(DEFAULT_GRID_SPACING if spacing is None else spacing,
-                     f"{key}.grid_spacing", "m", positive=True)
+        dx = number(
+            DEFAULT_GRID_SPACING if spacing is None else spacing, f"{key}.grid_spacing", "m", positive=True
+        )
         x = _grid(a, b, dx)
     if x.size > _MAX_FFT_SIZE:
-        raise ScenarioError(f"{key}.grid_spacing", f"expected a spacing giving at most "
-                                                   f"{_MAX_FFT_SIZE} points, got {spacing!r}")
+        raise ScenarioError(
+            f"{key}.grid_spacing",
+            f"expected a spacing giving at most {_MAX_FFT_SIZE} points, got {spacing!r}",
+        )
     elevation = np.zeros((n_lanes, x.size))
 
-    correlated = road.get("lanes_correlated", False)
+    correlated = road.get("lanes_correlated", _DEFAULT_LANES_CORRELATED)
     if correlated is None:
-        correlated = False
+        correlated = _DEFAULT_LANES_CORRELATED
     if not isinstance(correlated, (bool, np.bool_)):
-        raise ScenarioError(f"{key}.lanes_correlated",
-                            f"expected true or false, got {describe(correlated)}")
+        raise ScenarioError(f"{key}.lanes_correlated", f"expected true or false, got {describe(correlated)}")
 
     if stored is not None:
         lanes = stored.elevation.shape[0]
         if not correlated and lanes < n_lanes:
-            raise ScenarioError(f"{rkey}.file", f"{stored.path} has {lanes} lane(s); this event "
-                                                f"uses {n_lanes}")
+            raise ScenarioError(
+                f"{rkey}.file", f"{stored.path} has {lanes} lane(s); this event uses {n_lanes}"
+            )
         for lane in range(n_lanes):
             elevation[lane] = stored.elevation[0 if correlated else lane, part]
-    elif params is not None:
+    elif isinstance(params, tuple):
         gd, band, w, seed = params
         # Only now is the grid known, so the band's Nyquist limit can be checked.
         _roughness_parameters(None, gd, band, w, dx, rkey, f"{key}.grid_spacing")
@@ -293,8 +316,9 @@ def build_road_profile(road: dict | None, n_lanes: int, x_start: float, x_end: f
     if features is None:
         features = []
     if isinstance(features, (str, bytes, Mapping)) or not isinstance(features, Sequence):
-        raise ScenarioError(f"{key}.features",
-                            f"expected a list of feature mappings, got {describe(features)}")
+        raise ScenarioError(
+            f"{key}.features", f"expected a list of feature mappings, got {describe(features)}"
+        )
     for i, feature in enumerate(features):
         fkey = f"{key}.features[{i}]"
         shape = feature_elevation(x, feature, key=fkey, base_dir=base_dir)

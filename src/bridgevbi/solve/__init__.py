@@ -11,8 +11,14 @@
   resolution, memory, plausibility).
 """
 
-from bridgevbi.solve.newmark import NewmarkParameters
-from bridgevbi.solve.problem import Problem, SolverResult
-from bridgevbi.solve.solvers import SOLVERS
+from bridgevbi._lazy import lazy_exports
 
-__all__ = ["SOLVERS", "NewmarkParameters", "Problem", "SolverResult"]
+__getattr__, __dir__, __all__ = lazy_exports(
+    __name__,
+    {
+        "NewmarkParameters": ".newmark",
+        "Problem": ".problem",
+        "SOLVERS": ".solvers",
+        "SolverResult": ".problem",
+    },
+)

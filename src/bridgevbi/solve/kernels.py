@@ -7,18 +7,172 @@ only the vehicles on the road.  The equations are those of the :mod:`bridgevbi.s
 docstring (TVDUM, Li et al. 2018, eq. 5–19); every function here is a piece of one step.
 ``fastmath`` is off except in the small dense Gauss solve, whose result does not depend on
 the order of its additions beyond round-off.
+
+Every kernel reads one :class:`KernelInputs` bundle (built by
+:func:`bridgevbi.solve.solvers.kernel_inputs`) plus its method's own extras; the coupled and
+iterative kernels share their set-up (work arrays, the coupled static equilibrium at t = 0,
+the output histories) through :func:`_setup`.
 """
 
+# Legend of the short names (V vehicles, C contacts, D vehicle DOFs in all, n_t time steps;
+# a "contact" is a wheel or axle; q is mass-normalised, so φ·q is a displacement [m]).
+#
+# Sizes and indices
+#   nm        number of bridge modes
+#   V, NC, ND number of vehicles, of contacts (C) and of vehicle DOFs (D) in all
+#   n, i, c   time step, vehicle, contact; cp a second contact of the same vehicle
+#   m, r_, s_ mode, row and column inside a block
+#   d0, nd    vehicle i's first DOF and number of DOFs (z[d0:d0+nd] are its DOFs)
+#   c0, c1    vehicle i's first contact and one past its last; nc = c1 − c0
+#   mo        offset of vehicle i's nd × nd blocks in Mf, Cf, Minv, Kinv, Khinv (mat_ptr)
+#   ao        offset of vehicle i's nc × nd block in Af (amat_ptr)
+#   co        offset of vehicle i's nc × nc blocks in Yf, Ys (cmat_ptr)
+#   nb        contacts on the deck this step (rows of PhiOn, ZOn in use)
+# Inputs (fields of KernelInputs)
+#   a         Newmark constants a0…a5 [1/s², 1/s, 1/s, -, -, s] (solve.newmark)
+#   grid      x of the mode-shape grid [m]
+#   shape     mode ordinates φ per lane, (n_lanes, n_x, nm) [kg^-1/2]
+#   slope     mode slopes φ' per lane, (n_lanes, n_x, nm) [kg^-1/2 m^-1]
+#   omega     circular frequencies ω [rad/s]; zeta damping ratios ζ [-]
+#   rx0, rdx  start and spacing of the road grid [m]; relev road elevation (n_lanes, n_r) [m]
+#   lane      lane of each vehicle (V,); direction ±1 (V,)
+#   xf, vf    front-axle position [m] and signed velocity dx/dt [m/s], (n_t, V)
+#   active    whether vehicle i takes part at step n, (n_t, V)
+#   dof_ptr, con_ptr   (V+1,) offsets of each vehicle's DOFs and contacts
+#   mat_ptr, amat_ptr, cmat_ptr   (V,) offsets of its blocks (mo, ao, co above)
+#   Mf, Cf    mass [kg] and damping [N s/m] blocks, flattened row by row
+#   Minv, Kinv, Khinv   blocks of M⁻¹ [1/kg], K⁻¹ [m/N], K̂⁻¹ = (K + a0 M + a1 C)⁻¹ [m/N]
+#   Af        contact attachment A (u_c − A z is the tyre's compression) [-]
+#   Yf, Ys    Y = I − diag(k_t + a1 c_t) A K̂⁻¹ Aᵀ (eq. 1) and its static Y_s [-]
+#   coff      distance of each contact behind the front axle [m]
+#   ck, cc    tyre stiffness k_t [N/m] and damping c_t [N s/m] of each contact
+#   W         static contact force (the preload) [N]
+#   n_steps   number of time points; store_vehicle whether Z, Zd, Zdd are kept
+# State and work arrays
+#   q, qd, qdd      modal coordinates [kg^1/2 m] and rates, (n_t, nm)
+#   qrow, qdrow     one step's row of q, q̇; qk the iterative method's estimate of q_n
+#   z, zd, zdd      vehicle DOFs now [m or rad] and rates, (D,); zt, zdt, zddt trial values
+#   Z, Zd, Zdd      their histories (NaN while inactive); P contact forces [N], (n_t, C)
+#   iters           iterations per step (negative: stopped by the cap)
+#   phi, dphi       φ(x_c), φ'(x_c) at each contact, (C, nm); onb contact on the deck
+#   rr, rs          road elevation [m] and slope [-] under each contact
+#   vc              contact velocity along the road [m/s]
+#   u, ud           ground displacement under the tyre (deck + road) [m] and its rate [m/s]
+#   wc              deck displacement φ·q under each contact [m] (iterative)
+#   e0, ev          e = k_t u + c_t u̇ [N]: its part known before the solve, and all of it
+#   p0              contact force with e = 0 (p0 of eq. 1) [N]
+#   Em              ∂e/∂q_{n+1} per contact, (C, nm) [N kg^-1/2 m^-1]
+#   Zm              (Y E) rows, (C, nm) (coupled); Y_s k_t φ rows (initial state)
+#   PhiOn, ZOn      φ and (Y E) rows of the contacts on the deck, gathered for one product
+#   L, rhs, sol     condensed modal matrix [1/s²] (eq. 2), its right side and q_{n+1}
+#   hq              history part of q̇_{n+1} = a1 q_{n+1} + hq [kg^1/2 m/s]
+#   kb              K̂_B = ω² + a0 + 2ζω a1, the bridge's modal K̂ [1/s²]
+#   b, tmp          vehicle-sized work vectors: Newmark history b (force [N]) and K̂⁻¹ b
+
 from __future__ import annotations
+
+from typing import NamedTuple, TypeAlias, TypedDict
 
 import numba
 import numpy as np
 
-_JIT = dict(cache=True, nogil=True, fastmath=False)
+from bridgevbi.solve.problem import BoolArray, FloatArray, IntArray
+
+
+class _JitOptions(TypedDict):
+    """The options of every kernel's ``numba.njit`` (typed, so that mypy checks them
+    against numba's signature of ``njit``)."""
+
+    cache: bool
+    nogil: bool
+    fastmath: bool
+
+
+_JIT: _JitOptions = {"cache": True, "nogil": True, "fastmath": False}
+
+Histories: TypeAlias = tuple[
+    FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, IntArray
+]
+"""What a kernel returns: ``(q, qd, qdd, Z, Zd, Zdd, P, iters)`` (legend above)."""
+
+_Setup: TypeAlias = tuple[
+    FloatArray,  # q
+    FloatArray,  # qd
+    FloatArray,  # qdd
+    FloatArray,  # Z
+    FloatArray,  # Zd
+    FloatArray,  # Zdd
+    FloatArray,  # P
+    IntArray,  # iters
+    FloatArray,  # z
+    FloatArray,  # zd
+    FloatArray,  # zdd
+    FloatArray,  # phi
+    FloatArray,  # dphi
+    BoolArray,  # onb
+    FloatArray,  # rr
+    FloatArray,  # rs
+    FloatArray,  # vc
+    FloatArray,  # u
+    FloatArray,  # ud
+    FloatArray,  # Zm
+    FloatArray,  # b
+    FloatArray,  # tmp
+    FloatArray,  # rhs
+    FloatArray,  # hq
+    FloatArray,  # kb
+]
+"""What :func:`_setup` returns (legend above)."""
+
+
+class KernelInputs(NamedTuple):
+    """Everything a kernel reads, as one typed bundle (short names: the legend above).
+
+    numba types a named tuple field by field (dtype, dimensions, layout, read-only flag)
+    and unpacks the fields at compile time, so a kernel taking the bundle costs no more per
+    step than one taking the arrays one by one.  Built by
+    :func:`bridgevbi.solve.solvers.kernel_inputs`, which makes every array C-contiguous
+    and read-only: the read-only flag is part of numba's type, and one type for every
+    caller means one compiled (and cached) version of each kernel.
+    """
+
+    n_steps: int
+    store_vehicle: bool
+    a: FloatArray
+    grid: FloatArray
+    shape: FloatArray
+    slope: FloatArray
+    omega: FloatArray
+    zeta: FloatArray
+    rx0: float
+    rdx: float
+    relev: FloatArray
+    lane: IntArray
+    xf: FloatArray
+    vf: FloatArray
+    direction: FloatArray
+    active: BoolArray
+    dof_ptr: IntArray
+    con_ptr: IntArray
+    mat_ptr: IntArray
+    cmat_ptr: IntArray
+    amat_ptr: IntArray
+    Mf: FloatArray
+    Cf: FloatArray
+    Minv: FloatArray
+    Kinv: FloatArray
+    Khinv: FloatArray
+    Af: FloatArray
+    Yf: FloatArray
+    Ys: FloatArray
+    coff: FloatArray
+    ck: FloatArray
+    cc: FloatArray
+    W: FloatArray
 
 
 @numba.njit(**_JIT)
-def _locate(grid, x):
+def _locate(grid: FloatArray, x: float) -> int:
     """Index i with grid[i] <= x < grid[i+1] (binary search), or -1 off the deck."""
     n = grid.size
     if x < grid[0] or x > grid[n - 1]:
@@ -34,7 +188,15 @@ def _locate(grid, x):
 
 
 @numba.njit(**_JIT)
-def _shape_at(grid, shape, slope, lane, x, phi, dphi):
+def _shape_at(
+    grid: FloatArray,
+    shape: FloatArray,
+    slope: FloatArray,
+    lane: int,
+    x: float,
+    phi: FloatArray,
+    dphi: FloatArray,
+) -> bool:
     """Cubic Hermite mode ordinates φ(x) and slopes φ'(x); returns False off the deck."""
     i = _locate(grid, x)
     nm = phi.size
@@ -66,7 +228,7 @@ def _shape_at(grid, shape, slope, lane, x, phi, dphi):
 
 
 @numba.njit(**_JIT)
-def _road_at(x0, dx, elev, lane, x):
+def _road_at(x0: float, dx: float, elev: FloatArray, lane: int, x: float) -> tuple[float, float]:
     """Road elevation r [m] and slope r' [-] (piecewise-linear interpolation)."""
     n = elev.shape[1]
     f = (x - x0) / dx
@@ -82,10 +244,28 @@ def _road_at(x0, dx, elev, lane, x):
 
 
 @numba.njit(**_JIT)
-def _kinematics(n, V, active, con_ptr, xf, vf, direction, lane, coff, grid, shape, slope,
-                rx0, rdx, relev, phi, dphi, onb, rr, rs, vc):
+def _kinematics(
+    n: int,
+    inp: KernelInputs,
+    phi: FloatArray,
+    dphi: FloatArray,
+    onb: BoolArray,
+    rr: FloatArray,
+    rs: FloatArray,
+    vc: FloatArray,
+) -> None:
     """Mode ordinates, road elevation and slope, and velocity of every active contact."""
-    for i in range(V):
+    active, con_ptr, xf, vf, direction, lane = (
+        inp.active,
+        inp.con_ptr,
+        inp.xf,
+        inp.vf,
+        inp.direction,
+        inp.lane,
+    )
+    coff, grid, shape, slope = inp.coff, inp.grid, inp.shape, inp.slope
+    rx0, rdx, relev = inp.rx0, inp.rdx, inp.relev
+    for i in range(lane.size):
         if not active[n, i]:
             continue
         for c in range(con_ptr[i], con_ptr[i + 1]):
@@ -96,13 +276,32 @@ def _kinematics(n, V, active, con_ptr, xf, vf, direction, lane, coff, grid, shap
 
 
 @numba.njit(**_JIT)
-def _activate(i, n, qrow, qdrow, phi, dphi, rr, rs, vc, dof_ptr, con_ptr, mat_ptr, amat_ptr,
-              Kinv, Minv, Af, ck, cc, W, z, zd, zdd, P, u, ud, tmp):
+def _activate(
+    inp: KernelInputs,
+    i: int,
+    n: int,
+    qrow: FloatArray,
+    qdrow: FloatArray,
+    phi: FloatArray,
+    dphi: FloatArray,
+    rr: FloatArray,
+    rs: FloatArray,
+    vc: FloatArray,
+    z: FloatArray,
+    zd: FloatArray,
+    zdd: FloatArray,
+    P: FloatArray,
+    u: FloatArray,
+    ud: FloatArray,
+    tmp: FloatArray,
+) -> None:
     """Put vehicle i in static equilibrium on the ground under its wheels at t_n.
 
     z = K⁻¹ Aᵀ k_t u (the preload carries W), ż = 0, z̈ = M⁻¹ Aᵀ c_t u̇ (dampers feel
     the ground velocity at once), P = W + k_t (u − A z) + c_t u̇.
     """
+    dof_ptr, con_ptr, mat_ptr, amat_ptr = inp.dof_ptr, inp.con_ptr, inp.mat_ptr, inp.amat_ptr
+    Kinv, Minv, Af, ck, cc, W = inp.Kinv, inp.Minv, inp.Af, inp.ck, inp.cc, inp.W
     nm = qrow.size
     d0, d1 = dof_ptr[i], dof_ptr[i + 1]
     nd = d1 - d0
@@ -146,7 +345,18 @@ def _activate(i, n, qrow, qdrow, phi, dphi, rr, rs, vc, dof_ptr, con_ptr, mat_pt
 
 
 @numba.njit(**_JIT)
-def _store(n, V, active, dof_ptr, z, zd, zdd, Z, Zd, Zdd):
+def _store(
+    n: int,
+    V: int,
+    active: BoolArray,
+    dof_ptr: IntArray,
+    z: FloatArray,
+    zd: FloatArray,
+    zdd: FloatArray,
+    Z: FloatArray,
+    Zd: FloatArray,
+    Zdd: FloatArray,
+) -> None:
     for i in range(V):
         if active[n, i]:
             for d in range(dof_ptr[i], dof_ptr[i + 1]):
@@ -156,10 +366,30 @@ def _store(n, V, active, dof_ptr, z, zd, zdd, Z, Zd, Zdd):
 
 
 @numba.njit(**_JIT)
-def _initial_state(nm, V, NC, omega, active, con_ptr, cmat_ptr, dof_ptr, mat_ptr, amat_ptr,
-                   phi, dphi, onb, rr, rs, vc, Ys, Kinv, Minv, Af, ck, cc, W,
-                   q, qdd, z, zd, zdd, P, u, ud, tmp, Zm):
+def _initial_state(
+    inp: KernelInputs,
+    phi: FloatArray,
+    dphi: FloatArray,
+    onb: BoolArray,
+    rr: FloatArray,
+    rs: FloatArray,
+    vc: FloatArray,
+    q: FloatArray,
+    qdd: FloatArray,
+    z: FloatArray,
+    zd: FloatArray,
+    zdd: FloatArray,
+    P: FloatArray,
+    u: FloatArray,
+    ud: FloatArray,
+    tmp: FloatArray,
+    Zm: FloatArray,
+) -> None:
     """Coupled static equilibrium of bridge and vehicles at t = 0 (eq. 2 with a0 = a1 = 0)."""
+    omega, active, con_ptr, cmat_ptr = inp.omega, inp.active, inp.con_ptr, inp.cmat_ptr
+    Ys, ck, W = inp.Ys, inp.ck, inp.W
+    nm = omega.size
+    V = inp.lane.size
     L = np.zeros((nm, nm))
     rhs = np.zeros(nm)
     for r_ in range(nm):
@@ -193,8 +423,7 @@ def _initial_state(nm, V, NC, omega, active, con_ptr, cmat_ptr, dof_ptr, mat_ptr
         q[0, m] = sol[m]
     for i in range(V):
         if active[0, i]:
-            _activate(i, 0, q[0], qd0, phi, dphi, rr, rs, vc, dof_ptr, con_ptr, mat_ptr,
-                      amat_ptr, Kinv, Minv, Af, ck, cc, W, z, zd, zdd, P, u, ud, tmp)
+            _activate(inp, i, 0, q[0], qd0, phi, dphi, rr, rs, vc, z, zd, zdd, P, u, ud, tmp)
     for m in range(nm):
         f = 0.0
         for i in range(V):
@@ -206,7 +435,21 @@ def _initial_state(nm, V, NC, omega, active, con_ptr, cmat_ptr, dof_ptr, mat_ptr
 
 
 @numba.njit(**_JIT)
-def _vehicle_history(i, z, zd, zdd, Mf, Cf, Khinv, mo, d0, nd, a, b, tmp):
+def _vehicle_history(
+    i: int,
+    z: FloatArray,
+    zd: FloatArray,
+    zdd: FloatArray,
+    Mf: FloatArray,
+    Cf: FloatArray,
+    Khinv: FloatArray,
+    mo: int,
+    d0: int,
+    nd: int,
+    a: FloatArray,
+    b: FloatArray,
+    tmp: FloatArray,
+) -> None:
     """b = M(a0 z + a2 ż + a3 z̈) + C(a1 z + a4 ż + a5 z̈) and tmp = K̂⁻¹ b."""
     for r_ in range(nd):
         acc = 0.0
@@ -214,8 +457,9 @@ def _vehicle_history(i, z, zd, zdd, Mf, Cf, Khinv, mo, d0, nd, a, b, tmp):
             zz = z[d0 + s_]
             zv = zd[d0 + s_]
             za = zdd[d0 + s_]
-            acc += Mf[mo + r_ * nd + s_] * (a[0] * zz + a[2] * zv + a[3] * za) + \
-                Cf[mo + r_ * nd + s_] * (a[1] * zz + a[4] * zv + a[5] * za)
+            acc += Mf[mo + r_ * nd + s_] * (a[0] * zz + a[2] * zv + a[3] * za) + Cf[mo + r_ * nd + s_] * (
+                a[1] * zz + a[4] * zv + a[5] * za
+            )
         b[d0 + r_] = acc
     for r_ in range(nd):
         acc = 0.0
@@ -225,7 +469,23 @@ def _vehicle_history(i, z, zd, zdd, Mf, Cf, Khinv, mo, d0, nd, a, b, tmp):
 
 
 @numba.njit(**_JIT)
-def _vehicle_update(z, zd, zdd, Khinv, Af, mo, ao, d0, nd, c0, c1, a, b, e, tmp):
+def _vehicle_update(
+    z: FloatArray,
+    zd: FloatArray,
+    zdd: FloatArray,
+    Khinv: FloatArray,
+    Af: FloatArray,
+    mo: int,
+    ao: int,
+    d0: int,
+    nd: int,
+    c0: int,
+    c1: int,
+    a: FloatArray,
+    b: FloatArray,
+    e: FloatArray,
+    tmp: FloatArray,
+) -> None:
     """Solve K̂ z = b + Aᵀ e and apply the Newmark updates of ż, z̈."""
     for s_ in range(nd):
         acc = b[d0 + s_]
@@ -245,7 +505,7 @@ def _vehicle_update(z, zd, zdd, Khinv, Af, mo, ao, d0, nd, c0, c1, a, b, e, tmp)
 
 
 @numba.njit(cache=True, nogil=True, fastmath=True)
-def _gauss_solve(L, rhs, out):
+def _gauss_solve(L: FloatArray, rhs: FloatArray, out: FloatArray) -> None:
     """Solve L x = rhs by Gaussian elimination with partial pivoting; L, rhs overwritten.
 
     Written out rather than numpy.linalg.solve because that call converts and copies the
@@ -271,11 +531,11 @@ def _gauss_solve(L, rhs, out):
             rhs[piv] = t
         inv = 1.0 / L[k, k]
         rk = rhs[k]
-        rowk = L[k, k + 1:]
+        rowk = L[k, k + 1 :]
         for i in range(k + 1, n):
             f = L[i, k] * inv
             if f != 0.0:
-                rowi = L[i, k + 1:]
+                rowi = L[i, k + 1 :]
                 for j in range(rowi.size):
                     rowi[j] -= f * rowk[j]
                 rhs[i] -= f * rk
@@ -287,17 +547,34 @@ def _gauss_solve(L, rhs, out):
 
 
 @numba.njit(**_JIT)
-def _histories(n_steps, nm, NC, ND, store_vehicle):
+def _histories(n_steps: int, nm: int, NC: int, ND: int, store_vehicle: bool) -> Histories:
     """Output arrays of the kernels (vehicle histories only when kept)."""
     nz = n_steps if store_vehicle else 1
     nd = ND if store_vehicle else 0
-    return (np.zeros((n_steps, nm)), np.zeros((n_steps, nm)), np.zeros((n_steps, nm)),
-            np.full((nz, nd), np.nan), np.full((nz, nd), np.nan), np.full((nz, nd), np.nan),
-            np.full((n_steps, NC), np.nan), np.ones(n_steps, dtype=np.int64))
+    return (
+        np.zeros((n_steps, nm)),
+        np.zeros((n_steps, nm)),
+        np.zeros((n_steps, nm)),
+        np.full((nz, nd), np.nan),
+        np.full((nz, nd), np.nan),
+        np.full((nz, nd), np.nan),
+        np.full((n_steps, NC), np.nan),
+        np.ones(n_steps, dtype=np.int64),
+    )
 
 
 @numba.njit(**_JIT)
-def _bridge_history(n, q, qd, qdd, a, zeta, omega, hq, rhs):
+def _bridge_history(
+    n: int,
+    q: FloatArray,
+    qd: FloatArray,
+    qdd: FloatArray,
+    a: FloatArray,
+    zeta: FloatArray,
+    omega: FloatArray,
+    hq: FloatArray,
+    rhs: FloatArray,
+) -> None:
     """Newmark history terms of the modal equations for the step t_{n-1} → t_n.
 
     rhs = (a0 q + a2 q̇ + a3 q̈) + 2ζω (a1 q + a4 q̇ + a5 q̈) and hq with q̇_n = a1 q_n + hq.
@@ -307,19 +584,31 @@ def _bridge_history(n, q, qd, qdd, a, zeta, omega, hq, rhs):
         qv = qd[n - 1, m]
         qa = qdd[n - 1, m]
         hq[m] = -a[1] * qo - a[4] * qv - a[5] * qa
-        rhs[m] = (a[0] * qo + a[2] * qv + a[3] * qa) + \
-            2.0 * zeta[m] * omega[m] * (a[1] * qo + a[4] * qv + a[5] * qa)
+        rhs[m] = (a[0] * qo + a[2] * qv + a[3] * qa) + 2.0 * zeta[m] * omega[m] * (
+            a[1] * qo + a[4] * qv + a[5] * qa
+        )
 
 
 @numba.njit(**_JIT)
-def _coupled_kernel(n_steps, a, grid, shape, slope, omega, zeta, rx0, rdx, relev, lane, xf,
-                    vf, direction, active, dof_ptr, con_ptr, mat_ptr, cmat_ptr, amat_ptr,
-                    Mf, Cf, Minv, Kinv, Khinv, Af, Yf, Ys, coff, ck, cc, W, store_vehicle):
+def _setup(inp: KernelInputs) -> _Setup:
+    """What the coupled and iterative kernels start from.
+
+    Allocates the output histories (:func:`_histories`) and the work arrays both methods
+    use, puts bridge and vehicles in their coupled static equilibrium at t = 0
+    (:func:`_initial_state`) and stores that first step.
+
+    Returns
+    -------
+    tuple
+        ``(q, qd, qdd, Z, Zd, Zdd, P, iters, z, zd, zdd, phi, dphi, onb, rr, rs, vc, u,
+        ud, Zm, b, tmp, rhs, hq, kb)`` (legend at the top of the module).
+    """
+    omega, zeta, a = inp.omega, inp.zeta, inp.a
     nm = omega.size
-    V = lane.size
-    NC = coff.size
-    ND = dof_ptr[V]
-    q, qd, qdd, Z, Zd, Zdd, P, iters = _histories(n_steps, nm, NC, ND, store_vehicle)
+    V = inp.lane.size
+    NC = inp.coff.size
+    ND = inp.dof_ptr[V]
+    q, qd, qdd, Z, Zd, Zdd, P, iters = _histories(inp.n_steps, nm, NC, ND, inp.store_vehicle)
     z = np.zeros(ND)
     zd = np.zeros(ND)
     zdd = np.zeros(ND)
@@ -331,41 +620,110 @@ def _coupled_kernel(n_steps, a, grid, shape, slope, omega, zeta, rx0, rdx, relev
     vc = np.zeros(NC)
     u = np.zeros(NC)
     ud = np.zeros(NC)
+    Zm = np.zeros((NC, nm))
+    b = np.zeros(ND)
+    tmp = np.zeros(ND)
+    rhs = np.zeros(nm)
+    hq = np.zeros(nm)
+    kb = omega * omega + a[0] + a[1] * 2.0 * zeta * omega
+
+    _kinematics(0, inp, phi, dphi, onb, rr, rs, vc)
+    _initial_state(inp, phi, dphi, onb, rr, rs, vc, q, qdd, z, zd, zdd, P, u, ud, tmp, Zm)
+    if inp.store_vehicle:
+        _store(0, V, inp.active, inp.dof_ptr, z, zd, zdd, Z, Zd, Zdd)
+    return (
+        q,
+        qd,
+        qdd,
+        Z,
+        Zd,
+        Zdd,
+        P,
+        iters,
+        z,
+        zd,
+        zdd,
+        phi,
+        dphi,
+        onb,
+        rr,
+        rs,
+        vc,
+        u,
+        ud,
+        Zm,
+        b,
+        tmp,
+        rhs,
+        hq,
+        kb,
+    )
+
+
+@numba.njit(**_JIT)
+def _coupled_kernel(inp: KernelInputs) -> Histories:
+    """The ``coupled`` method (TVDUM): one condensed modal solve per step, no iteration.
+
+    Returns ``(q, qd, qdd, Z, Zd, Zdd, P, iters)`` (legend at the top of the module).
+    """
+    (
+        q,
+        qd,
+        qdd,
+        Z,
+        Zd,
+        Zdd,
+        P,
+        iters,
+        z,
+        zd,
+        zdd,
+        phi,
+        dphi,
+        onb,
+        rr,
+        rs,
+        vc,
+        u,
+        ud,
+        Zm,
+        b,
+        tmp,
+        rhs,
+        hq,
+        kb,
+    ) = _setup(inp)
+    a, omega, zeta, active, store_vehicle = inp.a, inp.omega, inp.zeta, inp.active, inp.store_vehicle
+    dof_ptr, con_ptr, mat_ptr, cmat_ptr, amat_ptr = (
+        inp.dof_ptr,
+        inp.con_ptr,
+        inp.mat_ptr,
+        inp.cmat_ptr,
+        inp.amat_ptr,
+    )
+    Mf, Cf, Khinv, Af, Yf = inp.Mf, inp.Cf, inp.Khinv, inp.Af, inp.Yf
+    ck, cc, W = inp.ck, inp.cc, inp.W
+    nm = omega.size
+    V = inp.lane.size
+    NC = inp.coff.size
     e0 = np.zeros(NC)
     ev = np.zeros(NC)
     p0 = np.zeros(NC)
     Em = np.zeros((NC, nm))
-    Zm = np.zeros((NC, nm))
-    b = np.zeros(ND)
-    tmp = np.zeros(ND)
     L = np.zeros((nm, nm))
-    rhs = np.zeros(nm)
-    hq = np.zeros(nm)
     sol = np.zeros(nm)
     PhiOn = np.zeros((NC, nm))
     ZOn = np.zeros((NC, nm))
-    kb = omega * omega + a[0] + a[1] * 2.0 * zeta * omega
 
-    _kinematics(0, V, active, con_ptr, xf, vf, direction, lane, coff, grid, shape, slope,
-                rx0, rdx, relev, phi, dphi, onb, rr, rs, vc)
-    _initial_state(nm, V, NC, omega, active, con_ptr, cmat_ptr, dof_ptr, mat_ptr, amat_ptr,
-                   phi, dphi, onb, rr, rs, vc, Ys, Kinv, Minv, Af, ck, cc, W,
-                   q, qdd, z, zd, zdd, P, u, ud, tmp, Zm)
-    if store_vehicle:
-        _store(0, V, active, dof_ptr, z, zd, zdd, Z, Zd, Zdd)
-
-    for n in range(1, n_steps):
-        _kinematics(n, V, active, con_ptr, xf, vf, direction, lane, coff, grid, shape, slope,
-                    rx0, rdx, relev, phi, dphi, onb, rr, rs, vc)
+    for n in range(1, inp.n_steps):
+        _kinematics(n, inp, phi, dphi, onb, rr, rs, vc)
         _bridge_history(n, q, qd, qdd, a, zeta, omega, hq, rhs)
         nb = 0  # contacts on the deck this step, gathered in PhiOn and ZOn
         for i in range(V):
             if not active[n, i]:
                 continue
             if not active[n - 1, i]:
-                _activate(i, n, q[n - 1], qd[n - 1], phi, dphi, rr, rs, vc, dof_ptr, con_ptr,
-                          mat_ptr, amat_ptr, Kinv, Minv, Af, ck, cc, W, z, zd, zdd, P, u, ud,
-                          tmp)
+                _activate(inp, i, n, q[n - 1], qd[n - 1], phi, dphi, rr, rs, vc, z, zd, zdd, P, u, ud, tmp)
                 continue
             d0 = dof_ptr[i]
             nd = dof_ptr[i + 1] - d0
@@ -452,58 +810,63 @@ def _coupled_kernel(n_steps, a, grid, shape, slope, omega, zeta, rx0, rdx, relev
 
 
 @numba.njit(**_JIT)
-def _iterative_kernel(n_steps, a, grid, shape, slope, omega, zeta, rx0, rdx, relev, lane, xf,
-                      vf, direction, active, dof_ptr, con_ptr, mat_ptr, cmat_ptr, amat_ptr,
-                      Mf, Cf, Minv, Kinv, Khinv, Af, Yf, Ys, coff, ck, cc, W, store_vehicle,
-                      tolerance, max_iterations):
+def _iterative_kernel(inp: KernelInputs, tolerance: float, max_iterations: int) -> Histories:
+    """The ``iterative`` method: vehicles and bridge solved in turn until the deck
+    displacement under every contact changes by at most ``tolerance`` [m], or
+    ``max_iterations`` iterations.
+
+    Returns ``(q, qd, qdd, Z, Zd, Zdd, P, iters)`` (legend at the top of the module).
+    """
+    (
+        q,
+        qd,
+        qdd,
+        Z,
+        Zd,
+        Zdd,
+        P,
+        iters,
+        z,
+        zd,
+        zdd,
+        phi,
+        dphi,
+        onb,
+        rr,
+        rs,
+        vc,
+        u,
+        ud,
+        _Zm,
+        b,
+        tmp,
+        rhs,
+        hq,
+        kb,
+    ) = _setup(inp)
+    a, omega, zeta, active, store_vehicle = inp.a, inp.omega, inp.zeta, inp.active, inp.store_vehicle
+    dof_ptr, con_ptr, mat_ptr, amat_ptr = inp.dof_ptr, inp.con_ptr, inp.mat_ptr, inp.amat_ptr
+    Mf, Cf, Khinv, Af = inp.Mf, inp.Cf, inp.Khinv, inp.Af
+    ck, cc, W = inp.ck, inp.cc, inp.W
     nm = omega.size
-    V = lane.size
-    NC = coff.size
+    V = inp.lane.size
+    NC = inp.coff.size
     ND = dof_ptr[V]
-    q, qd, qdd, Z, Zd, Zdd, P, iters = _histories(n_steps, nm, NC, ND, store_vehicle)
-    z = np.zeros(ND)
-    zd = np.zeros(ND)
-    zdd = np.zeros(ND)
     zt = np.zeros(ND)
     zdt = np.zeros(ND)
     zddt = np.zeros(ND)
-    phi = np.zeros((NC, nm))
-    dphi = np.zeros((NC, nm))
-    onb = np.zeros(NC, dtype=np.bool_)
-    rr = np.zeros(NC)
-    rs = np.zeros(NC)
-    vc = np.zeros(NC)
-    u = np.zeros(NC)
-    ud = np.zeros(NC)
     ev = np.zeros(NC)
     wc = np.zeros(NC)
-    Zm = np.zeros((NC, nm))
-    b = np.zeros(ND)
-    tmp = np.zeros(ND)
-    rhs = np.zeros(nm)
-    hq = np.zeros(nm)
     qk = np.zeros(nm)
-    kb = omega * omega + a[0] + a[1] * 2.0 * zeta * omega
 
-    _kinematics(0, V, active, con_ptr, xf, vf, direction, lane, coff, grid, shape, slope,
-                rx0, rdx, relev, phi, dphi, onb, rr, rs, vc)
-    _initial_state(nm, V, NC, omega, active, con_ptr, cmat_ptr, dof_ptr, mat_ptr, amat_ptr,
-                   phi, dphi, onb, rr, rs, vc, Ys, Kinv, Minv, Af, ck, cc, W,
-                   q, qdd, z, zd, zdd, P, u, ud, tmp, Zm)
-    if store_vehicle:
-        _store(0, V, active, dof_ptr, z, zd, zdd, Z, Zd, Zdd)
-
-    for n in range(1, n_steps):
-        _kinematics(n, V, active, con_ptr, xf, vf, direction, lane, coff, grid, shape, slope,
-                    rx0, rdx, relev, phi, dphi, onb, rr, rs, vc)
+    for n in range(1, inp.n_steps):
+        _kinematics(n, inp, phi, dphi, onb, rr, rs, vc)
         _bridge_history(n, q, qd, qdd, a, zeta, omega, hq, rhs)
         for m in range(nm):
             qk[m] = q[n - 1, m]  # first estimate: the deck as it was at t_n
         for i in range(V):
             if active[n, i] and not active[n - 1, i]:
-                _activate(i, n, q[n - 1], qd[n - 1], phi, dphi, rr, rs, vc, dof_ptr, con_ptr,
-                          mat_ptr, amat_ptr, Kinv, Minv, Af, ck, cc, W, z, zd, zdd, P, u, ud,
-                          tmp)
+                _activate(inp, i, n, q[n - 1], qd[n - 1], phi, dphi, rr, rs, vc, z, zd, zdd, P, u, ud, tmp)
         for c in range(NC):
             w = 0.0
             for m in range(nm):

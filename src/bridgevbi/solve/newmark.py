@@ -16,6 +16,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import NDArray
 
 from bridgevbi.errors import ScenarioError
 
@@ -27,21 +28,25 @@ class NewmarkParameters:
     beta: float = 0.25
     gamma: float = 0.5
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if not (np.isfinite(self.beta) and self.beta > 0):
             raise ScenarioError("solver.newmark.beta", f"expected a positive number, got {self.beta}")
         if not (np.isfinite(self.gamma) and self.gamma >= 0.5):
-            raise ScenarioError("solver.newmark.gamma",
-                                f"expected a number >= 0.5 (no negative numerical damping), got {self.gamma}")
+            raise ScenarioError(
+                "solver.newmark.gamma",
+                f"expected a number >= 0.5 (no negative numerical damping), got {self.gamma}",
+            )
 
-    def constants(self, time_step: float) -> np.ndarray:
+    def constants(self, time_step: float) -> NDArray[np.float64]:
         """The array [a0, a1, a2, a3, a4, a5] for step ``time_step`` [s]."""
         b, g, dt = self.beta, self.gamma, float(time_step)
-        return np.array([
-            1.0 / (b * dt * dt),
-            g / (b * dt),
-            1.0 / (b * dt),
-            1.0 / (2.0 * b) - 1.0,
-            g / b - 1.0,
-            dt * (g / (2.0 * b) - 1.0),
-        ])
+        return np.array(
+            [
+                1.0 / (b * dt * dt),
+                g / (b * dt),
+                1.0 / (b * dt),
+                1.0 / (2.0 * b) - 1.0,
+                g / b - 1.0,
+                dt * (g / (2.0 * b) - 1.0),
+            ]
+        )

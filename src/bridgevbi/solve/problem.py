@@ -11,8 +11,14 @@ force compression positive) and :mod:`bridgevbi.vehicles.model`.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TypeAlias
 
 import numpy as np
+from numpy.typing import NDArray
+
+FloatArray: TypeAlias = NDArray[np.float64]
+IntArray: TypeAlias = NDArray[np.int64]
+BoolArray: TypeAlias = NDArray[np.bool_]
 
 
 @dataclass(frozen=True)
@@ -37,25 +43,25 @@ class Problem:
 
     time_step: float
     n_steps: int
-    grid_x: np.ndarray
-    mode_shape: np.ndarray
-    mode_slope: np.ndarray
-    omega: np.ndarray
-    zeta: np.ndarray
+    grid_x: FloatArray
+    mode_shape: FloatArray
+    mode_slope: FloatArray
+    omega: FloatArray
+    zeta: FloatArray
     road_x0: float
     road_dx: float
-    road_elevation: np.ndarray
-    lane: np.ndarray
-    front_position: np.ndarray
-    front_velocity: np.ndarray
-    direction: np.ndarray
-    active: np.ndarray
-    dof_ptr: np.ndarray
-    con_ptr: np.ndarray
-    contact_offset: np.ndarray
-    contact_stiffness: np.ndarray
-    contact_damping: np.ndarray
-    static_force: np.ndarray
+    road_elevation: FloatArray
+    lane: IntArray
+    front_position: FloatArray
+    front_velocity: FloatArray
+    direction: FloatArray
+    active: BoolArray
+    dof_ptr: IntArray
+    con_ptr: IntArray
+    contact_offset: FloatArray
+    contact_stiffness: FloatArray
+    contact_damping: FloatArray
+    static_force: FloatArray
 
     @property
     def n_modes(self) -> int:
@@ -80,13 +86,13 @@ class SolverResult:
         true for the non-iterative methods)
     """
 
-    q: np.ndarray
-    q_velocity: np.ndarray
-    q_acceleration: np.ndarray
-    z: np.ndarray
-    z_velocity: np.ndarray
-    z_acceleration: np.ndarray
-    contact_force: np.ndarray
-    iterations: np.ndarray
+    q: FloatArray
+    q_velocity: FloatArray
+    q_acceleration: FloatArray
+    z: FloatArray
+    z_velocity: FloatArray
+    z_acceleration: FloatArray
+    contact_force: FloatArray
+    iterations: IntArray
     wall_time: float
-    converged: np.ndarray | None = None
+    converged: BoolArray | None = None

@@ -20,27 +20,49 @@ Signs: displacement and its rates positive upward, sagging moment positive.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from bridgevbi.bridge.modal import ModalBridge
 
+if TYPE_CHECKING:  # for the annotations only: problem.py is the solvers' side
+    from bridgevbi.solve.problem import SolverResult
 
-def contact_positions(front_position, direction, contact_offset, con_ptr):
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.intp]
+BoolArray = NDArray[np.bool_]
+
+
+def contact_positions(
+    front_position: FloatArray, direction: FloatArray, contact_offset: FloatArray, con_ptr: IntArray
+) -> FloatArray:
     """Contact x [m] over time, shape (n_t, C)."""
     out = np.empty((front_position.shape[0], contact_offset.size))
     for i in range(con_ptr.size - 1):
         c0, c1 = con_ptr[i], con_ptr[i + 1]
-        out[:, c0:c1] = front_position[:, i:i + 1] + direction[i] * contact_offset[None, c0:c1]
+        out[:, c0:c1] = front_position[:, i : i + 1] + direction[i] * contact_offset[None, c0:c1]
     return out
 
 
-def _loads_on_deck(bridge, positions, forces):
+def _loads_on_deck(
+    bridge: ModalBridge, positions: FloatArray, forces: FloatArray
+) -> tuple[FloatArray, BoolArray]:
     """Forces with the contacts off the deck (or inactive) set to zero."""
     on = (positions >= bridge.start) & (positions <= bridge.end) & np.isfinite(forces)
     return np.where(on, forces, 0.0), on
 
 
-def static_parts(bridge: ModalBridge, response, stations, positions, force_sets, contact_lane):
+def static_parts(
+    bridge: ModalBridge,
+    response: str,
+    stations: FloatArray,
+    positions: FloatArray,
+    force_sets: Sequence[FloatArray],
+    contact_lane: IntArray,
+) -> list[FloatArray]:
     """Σ_c I_R(x; x_c(t)) P_c(t) over the contacts on the deck, shape (n_t, n_st), for each
     of several force histories at the same contact positions.
 
@@ -60,23 +82,40 @@ def static_parts(bridge: ModalBridge, response, stations, positions, force_sets,
         window = slice(steps[0], steps[-1] + 1)
         il = bridge.influence_line(response, int(contact_lane[c]), stations, positions[window, c])
         for out, f in zip(outs, loads):
-            out[window] += il * f[window, c:c + 1]
+            out[window] += il * f[window, c : c + 1]
     return outs
 
 
-def modal_static(bridge: ModalBridge, response, lane_out, stations, positions, forces, contact_lane):
+def modal_static(
+    bridge: ModalBridge,
+    response: str,
+    lane_out: int,
+    stations: FloatArray,
+    positions: FloatArray,
+    forces: FloatArray,
+    contact_lane: IntArray,
+) -> FloatArray:
     """Truncated modal static response Σ_n R_n(x) f_n / ω_n², f_n = −Σ_c φ_n(x_c) P_c."""
     f, _ = _loads_on_deck(bridge, positions, forces)
     fn = np.zeros((positions.shape[0], bridge.n_modes))
     for c in range(positions.shape[1]):
         phi = bridge.shape_at(int(contact_lane[c]), positions[:, c])
-        fn -= phi * f[:, c:c + 1]
+        fn -= phi * f[:, c : c + 1]
     rn = bridge.modal_response_at(response, lane_out, stations)
-    return (fn / bridge.circular_frequency**2) @ rn.T
+    static: FloatArray = (fn / bridge.circular_frequency**2) @ rn.T
+    return static
 
 
-def bridge_responses(bridge: ModalBridge, result, stations, lane_out, positions, contact_lane,
-                     static_force, method="mode_acceleration"):
+def bridge_responses(
+    bridge: ModalBridge,
+    result: SolverResult,
+    stations: ArrayLike,
+    lane_out: int,
+    positions: FloatArray,
+    contact_lane: IntArray,
+    static_force: ArrayLike,
+    method: str = "mode_acceleration",
+) -> dict[str, Any]:
     """Dynamic and static responses at ``stations`` [m] of lane ``lane_out``.
 
     Returns
@@ -91,7 +130,7 @@ def bridge_responses(bridge: ModalBridge, result, stations, lane_out, positions,
     W = np.broadcast_to(static_force, positions.shape)
     W = np.where(np.isfinite(result.contact_force), W, np.nan)
     phi_out = bridge.modal_response_at("displacement", lane_out, stations)
-    out = {
+    out: dict[str, Any] = {
         "velocity": result.q_velocity @ phi_out.T,
         "acceleration": result.q_acceleration @ phi_out.T,
         "recovery": {},
@@ -105,16 +144,18 @@ def bridge_responses(bridge: ModalBridge, result, stations, lane_out, positions,
         if method == "mode_acceleration" and bridge.has_influence(response, stations):
             rn = bridge.modal_response_at(response, lane_out, stations)
             inertial = (result.q_acceleration + two_zeta_omega * result.q_velocity) / omega2
-            dynamic, static = static_parts(bridge, response, stations, positions,
-                                           (result.contact_force, W), contact_lane)
+            dynamic, static = static_parts(
+                bridge, response, stations, positions, (result.contact_force, W), contact_lane
+            )
             out[response] = dynamic - inertial @ rn.T
             out[f"static_{response}"] = static
             out["recovery"][response] = "mode_acceleration"
         else:
             rn = bridge.modal_response_at(response, lane_out, stations)
             out[response] = result.q @ rn.T
-            out[f"static_{response}"] = modal_static(bridge, response, lane_out, stations,
-                                                     positions, W, contact_lane)
+            out[f"static_{response}"] = modal_static(
+                bridge, response, lane_out, stations, positions, W, contact_lane
+            )
             out["recovery"][response] = "modal_sum"
     return out
 
@@ -124,7 +165,9 @@ def bridge_responses(bridge: ModalBridge, result, stations, lane_out, positions,
 NEGLIGIBLE_STATIC = 1e-6
 
 
-def dynamic_amplification(dynamic, static, scale=None):
+def dynamic_amplification(
+    dynamic: FloatArray, static: FloatArray, scale: float | None = None
+) -> tuple[FloatArray, BoolArray]:
     """DAF per station, eq. (2): max|dynamic| / max|static| over the event.
 
     Parameters

@@ -42,16 +42,26 @@ and the road at t = 0, coupled), so there is no drop transient.
 from __future__ import annotations
 
 import time as _time
+from collections.abc import Callable, Sequence
 from dataclasses import replace
+from typing import Any, TypeAlias, TypeVar
 
 import numpy as np
+from numpy.typing import NDArray
 
-from bridgevbi.solve.kernels import _coupled_kernel, _iterative_kernel
+from bridgevbi.solve.kernels import Histories, KernelInputs, _coupled_kernel, _iterative_kernel
 from bridgevbi.solve.newmark import NewmarkParameters
-from bridgevbi.solve.problem import Problem, SolverResult
+from bridgevbi.solve.problem import FloatArray, IntArray, Problem, SolverResult
+from bridgevbi.vehicles.model import VehicleModel
+
+_ScalarT = TypeVar("_ScalarT", bound=np.generic)
+
+#: float64 at run time; numpy's stubs type ``np.linalg.inv`` and products of its result as
+#: any floating dtype.
+RealArray: TypeAlias = NDArray[np.floating[Any]]
 
 
-def _blocks(matrices):
+def _blocks(matrices: Sequence[RealArray]) -> tuple[IntArray, FloatArray]:
     ptr = np.zeros(len(matrices) + 1, dtype=np.int64)
     for i, m in enumerate(matrices):
         ptr[i + 1] = ptr[i] + m.size
@@ -59,14 +69,20 @@ def _blocks(matrices):
     return ptr, np.ascontiguousarray(flat, dtype=float)
 
 
-def vehicle_operators(models, constants):
+def vehicle_operators(
+    models: Sequence[VehicleModel], constants: FloatArray
+) -> tuple[list[RealArray], list[RealArray], list[RealArray], list[RealArray], list[RealArray]]:
     """Per-vehicle constant matrices of the condensed method, flattened.
 
     K̂ = K + a0 M + a1 C, S = A K̂⁻¹ Aᵀ, Y = I − diag(k_t + a1 c_t) S (eq. 1) and the static
     Y_s = I − diag(k_t) A K⁻¹ Aᵀ.
     """
     a0, a1 = constants[0], constants[1]
-    kh_inv, k_inv, m_inv, Y, Ys = [], [], [], [], []
+    kh_inv: list[RealArray] = []
+    k_inv: list[RealArray] = []
+    m_inv: list[RealArray] = []
+    Y: list[RealArray] = []
+    Ys: list[RealArray] = []
     for mdl in models:
         A = mdl.contact_attachment
         if mdl.n_dof:
@@ -85,7 +101,7 @@ def vehicle_operators(models, constants):
     return kh_inv, k_inv, m_inv, Y, Ys
 
 
-def _kernel_array(value) -> np.ndarray:
+def _kernel_array(value: NDArray[_ScalarT]) -> NDArray[_ScalarT]:
     """``value`` as a C-contiguous read-only view (no copy when it is already contiguous).
 
     numba compiles one version of a kernel per argument type, and the read-only flag is part
@@ -94,12 +110,33 @@ def _kernel_array(value) -> np.ndarray:
     and :func:`bridgevbi.warmup.warm_up` the same compiled kernel, so it is compiled once per
     machine and loaded from numba's cache everywhere else.
     """
-    view = np.ascontiguousarray(value).view()
+    view: NDArray[_ScalarT] = np.ascontiguousarray(value).view()
     view.flags.writeable = False
     return view
 
 
-def _run(kernel, problem: Problem, newmark: NewmarkParameters, models, store_vehicle, *extra):
+def kernel_inputs(
+    problem: Problem, newmark: NewmarkParameters, models: Sequence[VehicleModel], store_vehicle: bool
+) -> KernelInputs:
+    """The one argument bundle of the kernels for an event.
+
+    Parameters
+    ----------
+    problem : Problem
+        The event as arrays.
+    newmark : NewmarkParameters
+        β and γ; the constants are taken for ``problem.time_step`` [s].
+    models : list of VehicleModel
+        The vehicles, in the order of ``problem`` (their matrices are flattened here).
+    store_vehicle : bool
+        Whether the vehicle DOFs' histories are kept.
+
+    Returns
+    -------
+    KernelInputs
+        Every array C-contiguous and read-only (:func:`_kernel_array`), the scalars as
+        Python ``int``, ``bool`` and ``float``: one numba type for every caller.
+    """
     a = newmark.constants(problem.time_step)
     kh_inv, k_inv, m_inv, Y, Ys = vehicle_operators(models, a)
     mat_ptr, Mf = _blocks([m.mass for m in models])
@@ -110,38 +147,91 @@ def _run(kernel, problem: Problem, newmark: NewmarkParameters, models, store_veh
     cmat_ptr, Yf = _blocks(Y)
     _, Ysf = _blocks(Ys)
     amat_ptr, Af = _blocks([m.contact_attachment for m in models])
-    arrays = tuple(_kernel_array(v) for v in (
-        a, problem.grid_x, problem.mode_shape, problem.mode_slope, problem.omega, problem.zeta))
-    rest = tuple(_kernel_array(v) for v in (
-        problem.road_elevation, problem.lane, problem.front_position, problem.front_velocity,
-        problem.direction, problem.active, problem.dof_ptr, problem.con_ptr, mat_ptr, cmat_ptr,
-        amat_ptr, Mf, Cf, Minv, Kinv, Khinv, Af, Yf, Ysf, problem.contact_offset,
-        problem.contact_stiffness, problem.contact_damping, problem.static_force))
+    k = _kernel_array
+    return KernelInputs(
+        n_steps=int(problem.n_steps),
+        store_vehicle=bool(store_vehicle),
+        rx0=float(problem.road_x0),
+        rdx=float(problem.road_dx),
+        a=k(a),
+        grid=k(problem.grid_x),
+        shape=k(problem.mode_shape),
+        slope=k(problem.mode_slope),
+        omega=k(problem.omega),
+        zeta=k(problem.zeta),
+        relev=k(problem.road_elevation),
+        lane=k(problem.lane),
+        xf=k(problem.front_position),
+        vf=k(problem.front_velocity),
+        direction=k(problem.direction),
+        active=k(problem.active),
+        dof_ptr=k(problem.dof_ptr),
+        con_ptr=k(problem.con_ptr),
+        mat_ptr=k(mat_ptr),
+        cmat_ptr=k(cmat_ptr),
+        amat_ptr=k(amat_ptr),
+        Mf=k(Mf),
+        Cf=k(Cf),
+        Minv=k(Minv),
+        Kinv=k(Kinv),
+        Khinv=k(Khinv),
+        Af=k(Af),
+        Yf=k(Yf),
+        Ys=k(Ysf),
+        coff=k(problem.contact_offset),
+        ck=k(problem.contact_stiffness),
+        cc=k(problem.contact_damping),
+        W=k(problem.static_force),
+    )
+
+
+def _run(
+    kernel: Callable[..., Histories],
+    problem: Problem,
+    newmark: NewmarkParameters,
+    models: Sequence[VehicleModel],
+    store_vehicle: bool,
+    *extra: float,
+) -> SolverResult:
+    inputs = kernel_inputs(problem, newmark, models, store_vehicle)
     start = _time.perf_counter()
-    out = kernel(int(problem.n_steps), *arrays, float(problem.road_x0), float(problem.road_dx),
-                 *rest, bool(store_vehicle), *extra)
+    out = kernel(inputs, *extra)
     wall = _time.perf_counter() - start
     return SolverResult(*out, wall_time=wall, converged=np.ones(int(problem.n_steps), dtype=bool))
 
 
-def solve_coupled(problem, models, newmark=NewmarkParameters(), store_vehicle=True, **_):
+def solve_coupled(
+    problem: Problem,
+    models: Sequence[VehicleModel],
+    newmark: NewmarkParameters = NewmarkParameters(),
+    store_vehicle: bool = True,
+    **_: Any,
+) -> SolverResult:
     """Fully coupled, non-iterative condensed Newmark integration (TVDUM)."""
     return _run(_coupled_kernel, problem, newmark, models, store_vehicle)
 
 
-def solve_iterative(problem, models, newmark=NewmarkParameters(), store_vehicle=True,
-                    tolerance=1e-5, max_iterations=100, **_):
+def solve_iterative(
+    problem: Problem,
+    models: Sequence[VehicleModel],
+    newmark: NewmarkParameters = NewmarkParameters(),
+    store_vehicle: bool = True,
+    tolerance: float = 1e-5,
+    max_iterations: int = 100,
+    **_: Any,
+) -> SolverResult:
     """Separated bridge/vehicle solution iterated on the contact displacements.
 
     ``tolerance`` [m]: largest change of the deck displacement under any wheel between two
     iterations at which a step is accepted; ``max_iterations`` caps the iterations.
     """
-    result = _run(_iterative_kernel, problem, newmark, models, store_vehicle, float(tolerance),
-                  int(max_iterations))
+    result = _run(
+        _iterative_kernel, problem, newmark, models, store_vehicle, float(tolerance), int(max_iterations)
+    )
     return replace(result, iterations=np.abs(result.iterations), converged=result.iterations > 0)
 
 
-SOLVERS = {
+SOLVERS: dict[str, Callable[..., SolverResult]] = {
     "coupled": solve_coupled,
     "iterative": solve_iterative,
     "moving_force": solve_coupled,  # the models are replaced by their static axle forces

@@ -141,7 +141,8 @@ factors — a review of analytical and experimental findings. *Can. J. Civ. Eng.
 from __future__ import annotations
 
 import math
-from typing import Callable, NamedTuple
+from collections.abc import Callable
+from typing import NamedTuple
 
 import numpy as np
 
@@ -175,14 +176,19 @@ _AASHTO_LIMIT_STATES = {
     "fracture": "fatigue",
     "fatigue_and_fracture": "fatigue",
 }
-_AASHTO_IM = {("deck_joint", "fatigue"): 75.0, ("deck_joint", "other"): 75.0,
-              ("other", "fatigue"): 15.0, ("other", "other"): 33.0}
+_AASHTO_IM = {
+    ("deck_joint", "fatigue"): 75.0,
+    ("deck_joint", "other"): 75.0,
+    ("other", "fatigue"): 15.0,
+    ("other", "other"): 33.0,
+}
 _EUROCODE_PHI_FAT = {"good": 1.2, "medium": 1.4}
 _CHBDC_DLA = {1: 0.40, 2: 0.30, 3: 0.25}
 _CHBDC_DECK_JOINT_DLA = 0.50
 
 
 # --------------------------------------------------------------------------- validation
+
 
 def _positive(value, key: str):
     """Float array of finite, strictly positive values; 0-d input stays 0-d."""
@@ -230,8 +236,10 @@ def _axle_count(n_axles, key: str = "n_axles") -> int:
 
 # --------------------------------------------------------------------------- provisions
 
-def aashto_lrfd_daf(limit_state: str = "strength", component: str = "other",
-                    burial_depth: float | None = None) -> float:
+
+def aashto_lrfd_daf(
+    limit_state: str = "strength", component: str = "other", burial_depth: float | None = None
+) -> float:
     """AASHTO LRFD dynamic load allowance as a factor 1 + IM/100 (Art. 3.6.2).
 
     Parameters
@@ -332,8 +340,7 @@ def jtg_d60_daf(fundamental_frequency):
         (against 1.45 just above).
     """
     f = _positive(fundamental_frequency, "fundamental_frequency")
-    mu = np.where(f < 1.5, 0.05,
-                  np.where(f > 14.0, 0.45, 0.1767 * np.log(np.clip(f, 1.5, 14.0)) - 0.0157))
+    mu = np.where(f < 1.5, 0.05, np.where(f > 14.0, 0.45, 0.1767 * np.log(np.clip(f, 1.5, 14.0)) - 0.0157))
     return _out(1.0 + mu)
 
 
@@ -416,6 +423,7 @@ def simply_supported_fundamental_frequency(span, flexural_rigidity, mass_per_len
 
 # --------------------------------------------------------------------------- comparison table
 
+
 class CodeProvision(NamedTuple):
     """One row source of the comparison table.
 
@@ -465,8 +473,9 @@ CODE_PROVISIONS: dict[str, CodeProvision] = {
 }
 
 
-def code_comparison_rows(fundamental_frequency, simulated_characteristic_daf, n_axles=3,
-                         roughness: str = "good", provisions=None) -> list[dict]:
+def code_comparison_rows(
+    fundamental_frequency, simulated_characteristic_daf, n_axles=3, roughness: str = "good", provisions=None
+) -> list[dict]:
     """Rows of the ``code_comparison`` table: each code's DAF beside the simulated one.
 
     Parameters
@@ -502,8 +511,9 @@ def code_comparison_rows(fundamental_frequency, simulated_characteristic_daf, n_
     names = list(CODE_PROVISIONS) if provisions is None else list(provisions)
     for name in names:
         if name not in CODE_PROVISIONS:
-            raise ScenarioError("provisions",
-                                f"unknown provision {name!r}; expected some of {list(CODE_PROVISIONS)}")
+            raise ScenarioError(
+                "provisions", f"unknown provision {name!r}; expected some of {list(CODE_PROVISIONS)}"
+            )
     inputs = {
         "AASHTO LRFD": "strength/service limit states",
         "AASHTO LRFD (fatigue)": "fatigue limit state",
@@ -516,13 +526,15 @@ def code_comparison_rows(fundamental_frequency, simulated_characteristic_daf, n_
     for name in names:
         provision = CODE_PROVISIONS[name]
         value = float(provision.function(fundamental_frequency=f, n_axles=n, roughness=rough))
-        rows.append({
-            "code": name,
-            "formula": provision.formula,
-            "source": provision.source,
-            "inputs": inputs.get(name, ""),
-            "code_daf": value,
-            "simulated_daf": sim,
-            "ratio": sim / value if math.isfinite(value) and value > 0 else float("nan"),
-        })
+        rows.append(
+            {
+                "code": name,
+                "formula": provision.formula,
+                "source": provision.source,
+                "inputs": inputs.get(name, ""),
+                "code_daf": value,
+                "simulated_daf": sim,
+                "ratio": sim / value if math.isfinite(value) and value > 0 else float("nan"),
+            }
+        )
     return rows

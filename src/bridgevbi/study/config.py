@@ -6,7 +6,7 @@ once with one line naming the key's full path and what was expected, instead of 
 the solve stage after every upstream stage, behind a dask traceback. The checks are:
 
 - the study schema (``workflow/schemas/config.schema.yaml``), with finite numbers only
-  (:data:`bridgevbi.scenario.FiniteValidator`);
+  (:data:`bridgevbi.config.schema.FiniteValidator`);
 - the sections the study passes on to the package, against the package's own schemas: each
   bridge's scenario section and the ``solver`` section (the scenario schema's ``bridge`` and
   ``solver``), and each stream's ``sampler`` (``traffic.schema.json``);
@@ -45,9 +45,10 @@ def _stations_on_deck(bridges) -> None:
         length = float(sum(spans))
         for j, x in enumerate(stations):
             if not 0.0 <= float(x) <= length:
-                raise ScenarioError(f"bridges[{bridge['name']}].stations[{j}]",
-                                    f"{x} m is off the deck; expected 0 <= x <= {length:g} m "
-                                    "(the sum of the spans)")
+                raise ScenarioError(
+                    f"bridges[{bridge['name']}].stations[{j}]",
+                    f"{x} m is off the deck; expected 0 <= x <= {length:g} m (the sum of the spans)",
+                )
 
 
 def check_study_config(config: dict, schema: dict) -> dict:
@@ -77,14 +78,17 @@ def check_study_config(config: dict, schema: dict) -> dict:
     _unique(config["traffic"], "traffic")
     bridge_schema = load_schema("scenario")["properties"]["bridge"]
     for bridge in config["bridges"]:
-        validate_against_schema(bridge_scenario_section(bridge), bridge_schema,
-                                root=f"bridges[{bridge['name']}]")
+        validate_against_schema(
+            bridge_scenario_section(bridge), bridge_schema, root=f"bridges[{bridge['name']}]"
+        )
     for stream in config["traffic"]:
         if "sampler" in stream:
-            validate_against_schema(stream["sampler"], load_schema("traffic"),
-                                    root=f"traffic[{stream['name']}].sampler")
+            validate_against_schema(
+                stream["sampler"], load_schema("traffic"), root=f"traffic[{stream['name']}].sampler"
+            )
     if "solver" in config:
-        validate_against_schema(config["solver"], load_schema("scenario")["properties"]["solver"],
-                                root="solver")
+        validate_against_schema(
+            config["solver"], load_schema("scenario")["properties"]["solver"], root="solver"
+        )
     _stations_on_deck(config["bridges"])
     return config

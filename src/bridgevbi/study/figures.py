@@ -42,11 +42,15 @@ import matplotlib
 import numpy as np
 import pandas as pd
 import xarray as xr
+from matplotlib.artist import Artist
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
+import bridgevbi
+from bridgevbi.study.roughness import class_psd, periodogram
+from bridgevbi.study.seeds import sample_seeds
 from bridgevbi.study.tables import (
     EVENT_TYPES,
     HEAVY_EVENT_QUANTILE,
@@ -95,6 +99,7 @@ RESIMULATION_RTOL = 1e-9
 
 # --------------------------------------------------------------------------- helpers
 
+
 def figure_caption(fig: Figure) -> str:
     """The caption stored on a figure of this module (``""`` if none)."""
     return getattr(fig, CAPTION_ATTR, "")
@@ -128,12 +133,25 @@ def _colors(n: int):
 
 def _no_data(ax, text: str):
     """Say in the panel why it draws nothing (instead of an empty or failing plot)."""
-    ax.text(0.5, 0.5, text, transform=ax.transAxes, ha="center", va="center", fontsize="medium",
-            color="0.35", wrap=True)
+    ax.text(
+        0.5,
+        0.5,
+        text,
+        transform=ax.transAxes,
+        ha="center",
+        va="center",
+        fontsize="medium",
+        color="0.35",
+        wrap=True,
+    )
 
 
-def _frame(samples: xr.Dataset, stations="all", speed_bands="auto",
-           heavy_event_quantile: float = HEAVY_EVENT_QUANTILE) -> pd.DataFrame:
+def _frame(
+    samples: xr.Dataset,
+    stations="all",
+    speed_bands="auto",
+    heavy_event_quantile: float = HEAVY_EVENT_QUANTILE,
+) -> pd.DataFrame:
     """:func:`daf_frame` at the selected stations of each bridge and response, with a
     ``bridge`` column (``""`` without a ``bridge`` variable) and a ``series`` label."""
     frame = daf_frame(samples, speed_bands, heavy_event_quantile=heavy_event_quantile)
@@ -148,8 +166,8 @@ def _frame(samples: xr.Dataset, stations="all", speed_bands="auto",
         want = np.array([gov.get((b, r), math.nan) for b, r in zip(frame["bridge"], frame["response"])])
         frame = frame[np.isclose(frame["station"].to_numpy(float), want, rtol=0, atol=1e-9)]
     elif isinstance(stations, dict):
-        want = [np.atleast_1d(np.asarray(stations.get(b, []), float)) for b in frame["bridge"]]
-        keep = [bool(np.any(np.isclose(st, w, rtol=0, atol=1e-9))) for st, w in zip(frame["station"], want)]
+        wanted = [np.atleast_1d(np.asarray(stations.get(b, []), float)) for b in frame["bridge"]]
+        keep = [bool(np.any(np.isclose(st, w, rtol=0, atol=1e-9))) for st, w in zip(frame["station"], wanted)]
         frame = frame[np.asarray(keep, bool)]
     elif isinstance(stations, (int, float)) and not isinstance(stations, bool):
         frame = frame[np.isclose(frame["station"].to_numpy(float), float(stations), rtol=0, atol=1e-9)]
@@ -200,8 +218,10 @@ def _station_text(frame) -> str:
 
 def _heavy_text(frame) -> str:
     qh = float(frame.attrs.get("heavy_event_quantile", HEAVY_EVENT_QUANTILE))
-    return (f"heavy events: peak static response at the station at least the {qh:g} quantile of all the "
-            f"bridge's samples there (the top {100 * (1 - qh):g} %)")
+    return (
+        f"heavy events: peak static response at the station at least the {qh:g} quantile of all the "
+        f"bridge's samples there (the top {100 * (1 - qh):g} %)"
+    )
 
 
 def _units(response: str) -> tuple[str, float]:
@@ -209,6 +229,7 @@ def _units(response: str) -> tuple[str, float]:
 
 
 # --------------------------------------------------------------------------- distributions
+
 
 def plot_daf_by_road_class(samples: xr.Dataset, stations="all", path=None) -> Figure:
     """Box plots of the DAF per road roughness class, one panel per bridge and response.
@@ -226,7 +247,8 @@ def plot_daf_by_road_class(samples: xr.Dataset, stations="all", path=None) -> Fi
     -------
     matplotlib.figure.Figure
         Boxes: quartiles and median; whiskers: 5 and 95 % percentiles (minimum and
-        maximum for fewer than 20 samples); dots: samples beyond them.  One box per station, side by side, with its number of samples
+        maximum for fewer than 20 samples); dots: samples beyond them.  One box per station, side by
+        side, with its number of samples
         above it; fewer than :data:`MIN_BOX_SAMPLES` samples are drawn as points.
     """
     frame = _frame(samples, stations)
@@ -255,19 +277,33 @@ def plot_daf_by_road_class(samples: xr.Dataset, stations="all", path=None) -> Fi
                         # 5 and 95 % percentiles of fewer than 20 values are interpolated
                         # between the extremes: whiskers to the extremes then, no "outliers"
                         whis = (5, 95) if x.size >= MIN_INTERVAL_SAMPLES else (0, 100)
-                        ax.boxplot([x], positions=[pos], widths=0.85 * width, whis=whis, patch_artist=True,
-                                   manage_ticks=False,
-                                   boxprops={"facecolor": (*color[:3], 0.35), "edgecolor": color},
-                                   medianprops={"color": color, "linewidth": 1.8}, whiskerprops={"color": color},
-                                   capprops={"color": color},
-                                   flierprops={"marker": ".", "markersize": 3, "markeredgecolor": color})
+                        ax.boxplot(
+                            [x],
+                            positions=[pos],
+                            widths=0.85 * width,
+                            whis=whis,
+                            patch_artist=True,
+                            manage_ticks=False,
+                            boxprops={"facecolor": (*color[:3], 0.35), "edgecolor": color},
+                            medianprops={"color": color, "linewidth": 1.8},
+                            whiskerprops={"color": color},
+                            capprops={"color": color},
+                            flierprops={"marker": ".", "markersize": 3, "markeredgecolor": color},
+                        )
                         top = float(np.percentile(x, whis[1]))
                     else:
                         ax.plot(np.full(x.size, pos), x, linestyle="", marker="o", markersize=4, color=color)
                         top = float(np.max(x))
-                    ax.annotate(f"n={x.size}", (pos, max(top, float(np.max(x)))), xytext=(0, 3),
-                                textcoords="offset points", ha="center", va="bottom", fontsize="x-small",
-                                color=color)
+                    ax.annotate(
+                        f"n={x.size}",
+                        (pos, max(top, float(np.max(x)))),
+                        xytext=(0, 3),
+                        textcoords="offset points",
+                        ha="center",
+                        va="bottom",
+                        fontsize="x-small",
+                        color=color,
+                    )
                 handles.append(Patch(facecolor=(*color[:3], 0.35), edgecolor=color, label=f"x = {st:g} m"))
             ax.set_xticks(range(len(classes)), classes)
             ax.set_xlim(-0.6, len(classes) - 0.4)
@@ -282,12 +318,14 @@ def plot_daf_by_road_class(samples: xr.Dataset, stations="all", path=None) -> Fi
             else:
                 _no_data(ax, "no samples")
     n = frame["sample"].nunique()
-    caption = (f"Distribution of the dynamic amplification factor (max|dynamic| / max|static|) by road "
-               f"roughness class (ISO 8608), {n} samples, at every station ({_station_text(frame)}). Boxes: "
-               f"quartiles and median; whiskers: 5 and 95 % percentiles (the extremes for boxes of fewer than "
-               f"{MIN_INTERVAL_SAMPLES} samples); dots: samples beyond them; the number "
-               f"above each box is its number of samples; groups of fewer than {MIN_BOX_SAMPLES} samples are "
-               f"drawn as points.")
+    caption = (
+        f"Distribution of the dynamic amplification factor (max|dynamic| / max|static|) by road "
+        f"roughness class (ISO 8608), {n} samples, at every station ({_station_text(frame)}). Boxes: "
+        f"quartiles and median; whiskers: 5 and 95 % percentiles (the extremes for boxes of fewer than "
+        f"{MIN_INTERVAL_SAMPLES} samples); dots: samples beyond them; the number "
+        f"above each box is its number of samples; groups of fewer than {MIN_BOX_SAMPLES} samples are "
+        f"drawn as points."
+    )
     return _finish(fig, caption, path)
 
 
@@ -302,14 +340,28 @@ def _band_points(fr: pd.DataFrame, band_order) -> pd.DataFrame:
         x = g["daf"].to_numpy(float)
         v = g["speed_kmh"].to_numpy(float)
         p05, p95 = np.percentile(x, [5.0, 95.0])
-        rows.append({"band": band, "speed_min": float(np.min(v)), "speed_max": float(np.max(v)),
-                     "speed": float(np.median(v)), "mean": float(np.mean(x)),
-                     "p05": float(p05), "p95": float(p95), "n": x.size})
+        rows.append(
+            {
+                "band": band,
+                "speed_min": float(np.min(v)),
+                "speed_max": float(np.max(v)),
+                "speed": float(np.median(v)),
+                "mean": float(np.mean(x)),
+                "p05": float(p05),
+                "p95": float(p95),
+                "n": x.size,
+            }
+        )
     return pd.DataFrame(rows, columns=["band", "speed_min", "speed_max", "speed", "mean", "p05", "p95", "n"])
 
 
-def plot_daf_vs_speed(samples: xr.Dataset, stations="all", speed_bands="auto", path=None,
-                      min_band_samples: int = MIN_INTERVAL_SAMPLES) -> Figure:
+def plot_daf_vs_speed(
+    samples: xr.Dataset,
+    stations="all",
+    speed_bands="auto",
+    path=None,
+    min_band_samples: int = MIN_INTERVAL_SAMPLES,
+) -> Figure:
     """DAF against speed: samples, and per speed band the mean and 5–95 % percentiles.
 
     Parameters
@@ -343,7 +395,8 @@ def plot_daf_vs_speed(samples: xr.Dataset, stations="all", speed_bands="auto", p
         for j, response in enumerate(responses):
             ax = axes[i, j]
             fr = frame[(frame["bridge"] == bridge) & (frame["response"] == response)]
-            handles, drew_range = [], False
+            handles: list[Artist] = []
+            drew_range = False
             for st, color in colors.items():
                 g = fr[fr["station"] == st]
                 if g.empty:
@@ -355,25 +408,41 @@ def plot_daf_vs_speed(samples: xr.Dataset, stations="all", speed_bands="auto", p
                     if hi - lo < 2.0:
                         lo, hi = p.speed - 1.0, p.speed + 1.0
                     if p.n >= min_band_samples:
-                        ax.fill_between([lo, hi], [p.p05] * 2, [p.p95] * 2, color=color, alpha=0.18, linewidth=0)
+                        ax.fill_between(
+                            [lo, hi], [p.p05] * 2, [p.p95] * 2, color=color, alpha=0.18, linewidth=0
+                        )
                         drew_range = True
                     ax.plot([lo, hi], [p.mean] * 2, color=color, linewidth=2.2, solid_capstyle="butt")
-                handles.append(Line2D([], [], color=color, marker="o", markersize=3, linewidth=2.2,
-                                      markerfacecolor=(*color[:3], 0.5), markeredgewidth=0,
-                                      label=f"x = {st:g} m"))
+                handles.append(
+                    Line2D(
+                        [],
+                        [],
+                        color=color,
+                        marker="o",
+                        markersize=3,
+                        linewidth=2.2,
+                        markerfacecolor=(*color[:3], 0.5),
+                        markeredgewidth=0,
+                        label=f"x = {st:g} m",
+                    )
+                )
             ax.set_xlabel("Speed [km/h]")
             ax.set_ylabel(DAF_LABELS[response])
             ax.set_title(_panel_title(bridge, response), fontsize="medium")
             ax.axhline(1.0, color="0.6", linewidth=0.8, linestyle=":")
             ax.grid(alpha=0.3)
             if drew_range:
-                handles.append(Patch(color="0.5", alpha=0.3, label=f"5-95 % (bands of n >= {min_band_samples})"))
+                handles.append(
+                    Patch(color="0.5", alpha=0.3, label=f"5-95 % (bands of n >= {min_band_samples})")
+                )
             if handles:
                 ax.legend(handles=handles, fontsize="small")
-    caption = (f"Dynamic amplification factor against vehicle speed at every station ({_station_text(frame)}): "
-               f"samples (dots), the mean per speed band (bar over the speeds of the band's samples) and, for "
-               f"bands of at least {min_band_samples} samples, the 5-95 % percentile range (shaded); "
-               f"{frame['sample'].nunique()} samples.")
+    caption = (
+        f"Dynamic amplification factor against vehicle speed at every station ({_station_text(frame)}): "
+        f"samples (dots), the mean per speed band (bar over the speeds of the band's samples) and, for "
+        f"bands of at least {min_band_samples} samples, the 5-95 % percentile range (shaded); "
+        f"{frame['sample'].nunique()} samples."
+    )
     return _finish(fig, caption, path)
 
 
@@ -391,14 +460,17 @@ def _panel_grid(frame, height: float = 3.2):
     panels = []
     for i, (bridge, st) in enumerate(rows):
         for j, response in enumerate(responses):
-            fr = frame[(frame["bridge"] == bridge) & (frame["station"] == st) & (frame["response"] == response)]
+            fr = frame[
+                (frame["bridge"] == bridge) & (frame["station"] == st) & (frame["response"] == response)
+            ]
             axes[i, j].set_title(_panel_title(bridge, response, st), fontsize="medium")
             panels.append((axes[i, j], bridge, st, response, fr))
     return fig, panels
 
 
-def plot_daf_vs_weight(samples: xr.Dataset, stations="all", path=None,
-                       heavy_event_quantile: float = HEAVY_EVENT_QUANTILE) -> Figure:
+def plot_daf_vs_weight(
+    samples: xr.Dataset, stations="all", path=None, heavy_event_quantile: float = HEAVY_EVENT_QUANTILE
+) -> Figure:
     """DAF against the total gross weight of the event, coloured by event type.
 
     One panel per bridge and station (row) and response (column); the heavy events
@@ -437,16 +509,29 @@ def plot_daf_vs_weight(samples: xr.Dataset, stations="all", path=None,
             g = fr[fr["event_type"] == t]
             if not g.empty:
                 ax.scatter(g["total_weight"] / 1e3, g["daf"], s=12, color=colors[t], alpha=0.7, linewidths=0)
-                handles.append(Line2D([], [], linestyle="", marker="o", color=colors[t],
-                                      label=t.replace("_", " ")))
+                handles.append(
+                    Line2D([], [], linestyle="", marker="o", color=colors[t], label=t.replace("_", " "))
+                )
         if "heavy" in fr and fr["heavy"].any():
             h = fr[fr["heavy"]]
-            ax.scatter(h["total_weight"] / 1e3, h["daf"], s=40, facecolors="none", edgecolors="k",
-                       linewidths=0.9)
-            handles.append(Line2D([], [], linestyle="", marker="o", markerfacecolor="none", color="k",
-                                  label=f"heavy event ({len(h)})"))
-            parts.append(f"{_panel_title(bridge, response, st)}: mean DAF {fr['daf'].mean():.3f} of all "
-                         f"{len(fr)} events, {h['daf'].mean():.3f} of the {len(h)} heavy ones")
+            ax.scatter(
+                h["total_weight"] / 1e3, h["daf"], s=40, facecolors="none", edgecolors="k", linewidths=0.9
+            )
+            handles.append(
+                Line2D(
+                    [],
+                    [],
+                    linestyle="",
+                    marker="o",
+                    markerfacecolor="none",
+                    color="k",
+                    label=f"heavy event ({len(h)})",
+                )
+            )
+            parts.append(
+                f"{_panel_title(bridge, response, st)}: mean DAF {fr['daf'].mean():.3f} of all "
+                f"{len(fr)} events, {h['daf'].mean():.3f} of the {len(h)} heavy ones"
+            )
         if fr.empty:
             _no_data(ax, _NO_DAF)
         ax.set_xlabel("Total gross weight of the event [kN]")
@@ -455,14 +540,17 @@ def plot_daf_vs_weight(samples: xr.Dataset, stations="all", path=None,
         ax.grid(alpha=0.3)
         if handles:
             ax.legend(handles=handles, fontsize="small")
-    caption = (f"Dynamic amplification factor against the total gross weight of all vehicles of the event, "
-               f"coloured by event type, at every station; {frame['sample'].nunique()} samples. Ringed: "
-               f"{_heavy_text(frame)}. {'; '.join(parts)}.")
+    caption = (
+        f"Dynamic amplification factor against the total gross weight of all vehicles of the event, "
+        f"coloured by event type, at every station; {frame['sample'].nunique()} samples. Ringed: "
+        f"{_heavy_text(frame)}. {'; '.join(parts)}."
+    )
     return _finish(fig, caption, path)
 
 
-def plot_dynamic_increment(samples: xr.Dataset, stations="all", path=None,
-                           heavy_event_quantile: float = HEAVY_EVENT_QUANTILE) -> Figure:
+def plot_dynamic_increment(
+    samples: xr.Dataset, stations="all", path=None, heavy_event_quantile: float = HEAVY_EVENT_QUANTILE
+) -> Figure:
     """Dynamic increment max|dynamic| - max|static| against max|static|, in physical units.
 
     A DAF is a ratio: where the static effect is small (the centre of a continuous
@@ -505,34 +593,56 @@ def plot_dynamic_increment(samples: xr.Dataset, stations="all", path=None,
         light, heavy = fr[~fr["heavy"]], fr[fr["heavy"]]
         handles = []
         if not light.empty:
-            ax.scatter(scale * light["peak_static"], scale * light["dynamic_increment"], s=10, color="C0",
-                       alpha=0.5, linewidths=0)
-            handles.append(Line2D([], [], linestyle="", marker="o", color="C0",
-                                  label=f"other events ({len(light)})"))
-        ax.scatter(scale * heavy["peak_static"], scale * heavy["dynamic_increment"], s=14, color="C3",
-                   linewidths=0)
-        handles.append(Line2D([], [], linestyle="", marker="o", color="C3", label=f"heavy events ({len(heavy)})"))
+            ax.scatter(
+                scale * light["peak_static"],
+                scale * light["dynamic_increment"],
+                s=10,
+                color="C0",
+                alpha=0.5,
+                linewidths=0,
+            )
+            handles.append(
+                Line2D([], [], linestyle="", marker="o", color="C0", label=f"other events ({len(light)})")
+            )
+        ax.scatter(
+            scale * heavy["peak_static"], scale * heavy["dynamic_increment"], s=14, color="C3", linewidths=0
+        )
+        handles.append(
+            Line2D([], [], linestyle="", marker="o", color="C3", label=f"heavy events ({len(heavy)})")
+        )
         thr = scale * float(fr["heavy_threshold"].iloc[0])
         ax.axvline(thr, color="C3", linestyle="--", linewidth=0.9)
-        handles.append(Line2D([], [], color="C3", linestyle="--", linewidth=0.9,
-                              label=f"heavy threshold {thr:.4g} {unit}"))
+        handles.append(
+            Line2D(
+                [], [], color="C3", linestyle="--", linewidth=0.9, label=f"heavy threshold {thr:.4g} {unit}"
+            )
+        )
         ax.axhline(0.0, color="0.6", linewidth=0.8, linestyle=":")
         ax.legend(handles=handles, fontsize="small")
-        parts.append(f"{_panel_title(bridge, response, st)}: mean increment "
-                     f"{scale * fr['dynamic_increment'].mean():.3g} {unit} over all {len(fr)} events "
-                     f"(mean DAF {fr['daf'].mean():.3f}), {scale * heavy['dynamic_increment'].mean():.3g} "
-                     f"{unit} over the {len(heavy)} heavy ones (mean DAF {heavy['daf'].mean():.3f})")
-    caption = (f"Dynamic increment max|dynamic| - max|static| (mm for displacement, kN m for bending moment) "
-               f"against the peak static response of each event, at every station; red: {_heavy_text(frame)}; "
-               f"dashed: the threshold. A large DAF with a small increment comes from a small static effect. "
-               f"{'; '.join(parts)}.")
+        parts.append(
+            f"{_panel_title(bridge, response, st)}: mean increment "
+            f"{scale * fr['dynamic_increment'].mean():.3g} {unit} over all {len(fr)} events "
+            f"(mean DAF {fr['daf'].mean():.3f}), {scale * heavy['dynamic_increment'].mean():.3g} "
+            f"{unit} over the {len(heavy)} heavy ones (mean DAF {heavy['daf'].mean():.3f})"
+        )
+    caption = (
+        f"Dynamic increment max|dynamic| - max|static| (mm for displacement, kN m for bending moment) "
+        f"against the peak static response of each event, at every station; red: {_heavy_text(frame)}; "
+        f"dashed: the threshold. A large DAF with a small increment comes from a small static effect. "
+        f"{'; '.join(parts)}."
+    )
     return _finish(fig, caption, path)
 
 
 # --------------------------------------------------------------------------- time history
 
-def representative_samples(samples: xr.Dataset, available=None, response: str = "displacement",
-                           heavy_event_quantile: float = HEAVY_EVENT_QUANTILE) -> dict[str, int]:
+
+def representative_samples(
+    samples: xr.Dataset,
+    available=None,
+    response: str = "displacement",
+    heavy_event_quantile: float = HEAVY_EVENT_QUANTILE,
+) -> dict[str, int]:
     """One representative sample per bridge: the median DAF of its heavy events.
 
     At each bridge's governing station for ``response`` (largest median peak static
@@ -576,20 +686,22 @@ def representative_samples(samples: xr.Dataset, available=None, response: str = 
     return out
 
 
-def resimulate_sample(design: dict, samples: xr.Dataset, index: int, rtol: float = RESIMULATION_RTOL
-                      ) -> xr.Dataset:
+def resimulate_sample(
+    design: dict, samples: xr.Dataset, index: int, rtol: float = RESIMULATION_RTOL
+) -> xr.Dataset:
     """Simulate sample ``index`` of a study again, exactly as the solve stage did.
 
     The samples are deterministic: the same scenario (``design["scenarios"][index]``)
     with the generator of the sample's seed,
     ``default_rng(SeedSequence(study_seed, spawn_key=study_seed_spawn_key + (index,)))``
-    (:func:`bridgevbi.study.runner.sample_seeds`; ``study_seed`` and
+    (:func:`bridgevbi.study.seeds.sample_seeds`; ``study_seed`` and
     ``study_seed_spawn_key`` are attrs of ``samples``).
 
     Parameters
     ----------
     design : dict
-        The study's ``design.json``.
+        The study's ``design.json``, its paths resolved
+        (:meth:`bridgevbi.study.design.Design.resolved`).
     samples : xarray.Dataset
         The study's samples (for the seed and the check).
     index : int
@@ -610,9 +722,6 @@ def resimulate_sample(design: dict, samples: xr.Dataset, index: int, rtol: float
         ``samples.nc`` by more than ``rtol`` relative at any station: the design, the
         code or the inputs changed since the solve.
     """
-    import bridgevbi
-    from bridgevbi.study.runner import sample_seeds
-
     index = int(index)
     scenarios = design["scenarios"]
     if not 0 <= index < len(scenarios):
@@ -629,9 +738,11 @@ def resimulate_sample(design: dict, samples: xr.Dataset, index: int, rtol: float
         want = one[peak].sel(station=ds["station"].values).values
         ok = np.isfinite(want)
         if not np.allclose(got[ok], want[ok], rtol=rtol, atol=0.0):
-            raise RuntimeError(f"sample {index}: the re-simulated max|{var}| {got[ok].tolist()} differs from "
-                               f"samples.nc {want[ok].tolist()} by more than {rtol:g} relative; the design, "
-                               f"the code or an input file changed since the solve stage")
+            raise RuntimeError(
+                f"sample {index}: the re-simulated max|{var}| {got[ok].tolist()} differs from "
+                f"samples.nc {want[ok].tolist()} by more than {rtol:g} relative; the design, "
+                f"the code or an input file changed since the solve stage"
+            )
     if "metadata" in design and index < len(design["metadata"]):
         ds.attrs["sample_metadata"] = json.dumps(design["metadata"][index], default=str)
     return ds
@@ -656,8 +767,15 @@ def vehicle_deck_times(ds: xr.Dataset) -> list[tuple[float, float]]:
     return out
 
 
-def plot_time_history(histories: xr.Dataset, sample=None, station=None, label: str | None = None,
-                      road_class: str | None = None, deck_times=None, path=None) -> Figure:
+def plot_time_history(
+    histories: xr.Dataset,
+    sample=None,
+    station=None,
+    label: str | None = None,
+    road_class: str | None = None,
+    deck_times=None,
+    path=None,
+) -> Figure:
     """Dynamic against static displacement (and bending moment) of one event.
 
     Parameters
@@ -718,8 +836,11 @@ def plot_time_history(histories: xr.Dataset, sample=None, station=None, label: s
     ok = np.isfinite(t) & np.isfinite(h["displacement"].values)  # drop the NaN padding of shorter events
 
     panels = [("displacement", "static_displacement", 1e3, "Displacement [mm]")]
-    if ("bending_moment" in h.variables and "static_bending_moment" in h.variables
-            and np.isfinite(h["bending_moment"].values[ok]).any()):
+    if (
+        "bending_moment" in h.variables
+        and "static_bending_moment" in h.variables
+        and np.isfinite(h["bending_moment"].values[ok]).any()
+    ):
         panels.append(("bending_moment", "static_bending_moment", 1e-3, "Bending moment [kN m]"))
     fig = Figure(figsize=(7.5, 3.0 * len(panels) + 0.4), layout="constrained")
     FigureCanvasAgg(fig)
@@ -738,10 +859,26 @@ def plot_time_history(histories: xr.Dataset, sample=None, station=None, label: s
         if entries:
             # ticks on the top edge: one per vehicle entering (front axle on the deck) and leaving
             trans = ax.get_xaxis_transform()
-            ax.plot(entries, np.full(len(entries), 0.97), linestyle="", marker=">", color="C2", markersize=6,
-                    transform=trans, label="vehicle enters the deck")
-            ax.plot(exits, np.full(len(exits), 0.97), linestyle="", marker="<", color="C3", markersize=6,
-                    transform=trans, label="vehicle leaves the deck")
+            ax.plot(
+                entries,
+                np.full(len(entries), 0.97),
+                linestyle="",
+                marker=">",
+                color="C2",
+                markersize=6,
+                transform=trans,
+                label="vehicle enters the deck",
+            )
+            ax.plot(
+                exits,
+                np.full(len(exits), 0.97),
+                linestyle="",
+                marker="<",
+                color="C3",
+                markersize=6,
+                transform=trans,
+                label="vehicle leaves the deck",
+            )
             ax.axvspan(min(entries), max(exits), color="0.95", zorder=0)
         ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3)
@@ -749,20 +886,30 @@ def plot_time_history(histories: xr.Dataset, sample=None, station=None, label: s
     axes[-1].set_xlabel("Time [s]")
     who = ", ".join(p for p in (label or "", f"sample {sample}" if sample is not None else "") if p)
     road = f"road class {road_class}; " if road_class else ""
-    axes[0].set_title(f"{who + ': ' if who else ''}{road}x = {station:g} m\n{', '.join(dafs)}", fontsize="medium")
-    marks = (f" Triangles on the top edge: each of the {len(deck_times)} vehicles entering (>) and leaving (<) "
-             f"the deck; grey: from the first entry to the last exit." if deck_times else "")
-    caption = (f"Dynamic (solid) against static (dashed) response at x = {station:g} m of a representative "
-               f"event{' on ' + label if label else ''}{f' (sample {sample})' if sample is not None else ''}"
-               f"{', road class ' + road_class if road_class else ''}: {', '.join(dafs)}. Displacement upward "
-               f"positive; bending moment sagging positive.{marks}")
+    axes[0].set_title(
+        f"{who + ': ' if who else ''}{road}x = {station:g} m\n{', '.join(dafs)}", fontsize="medium"
+    )
+    marks = (
+        f" Triangles on the top edge: each of the {len(deck_times)} vehicles entering (>) and leaving (<) "
+        f"the deck; grey: from the first entry to the last exit."
+        if deck_times
+        else ""
+    )
+    caption = (
+        f"Dynamic (solid) against static (dashed) response at x = {station:g} m of a representative "
+        f"event{' on ' + label if label else ''}{f' (sample {sample})' if sample is not None else ''}"
+        f"{', road class ' + road_class if road_class else ''}: {', '.join(dafs)}. Displacement upward "
+        f"positive; bending moment sagging positive.{marks}"
+    )
     return _finish(fig, caption, path)
 
 
 # --------------------------------------------------------------------------- convergence
 
-def plot_convergence(samples: xr.Dataset, stations="all", confidence: float = 0.95,
-                     shuffle_seed: int | None = None, path=None) -> Figure:
+
+def plot_convergence(
+    samples: xr.Dataset, stations="all", confidence: float = 0.95, shuffle_seed: int | None = None, path=None
+) -> Figure:
     """Running mean of the DAF and its confidence interval against the number of samples.
 
     Parameters
@@ -808,10 +955,17 @@ def plot_convergence(samples: xr.Dataset, stations="all", confidence: float = 0.
                 lo.append(np.nanmin(tail[["mean", "ci_low"]].to_numpy()))
                 hi.append(np.nanmax(tail[["mean", "ci_high"]].to_numpy()))
                 ax.fill_between(rs["n"], rs["ci_low"], rs["ci_high"], color=color, alpha=0.2, linewidth=0)
-                ax.plot(rs["n"], rs["mean"], color=color, linewidth=1.3,
-                        label=f"x = {st:g} m: {last['mean']:.3f} ± {last['half_width']:.3f} (n = {int(last['n'])})")
-                finals.append(f"{_panel_title(bridge, response, st)}: {last['mean']:.3f} ± "
-                              f"{last['half_width']:.3f}")
+                ax.plot(
+                    rs["n"],
+                    rs["mean"],
+                    color=color,
+                    linewidth=1.3,
+                    label=f"x = {st:g} m: {last['mean']:.3f} ± {last['half_width']:.3f} "
+                    f"(n = {int(last['n'])})",
+                )
+                finals.append(
+                    f"{_panel_title(bridge, response, st)}: {last['mean']:.3f} ± {last['half_width']:.3f}"
+                )
                 drew = True
             ax.set_title(_panel_title(bridge, response), fontsize="medium")
             ax.set_xlabel("Number of samples")
@@ -826,16 +980,19 @@ def plot_convergence(samples: xr.Dataset, stations="all", confidence: float = 0.
                 ax.set_ylim(min(lo) - pad, max(hi) + pad)
             ax.set_xscale("log")
             ax.legend(fontsize="small")
-    caption = (f"Running mean of the dynamic amplification factor (line) and its {100 * confidence:g} % "
-               f"Student-t confidence interval (shaded) against the number of samples"
-               f"{' (samples in random order)' if shuffle_seed is not None else ' (study order)'}, at every "
-               f"station. Final: {'; '.join(finals) if finals else 'not enough samples'}. A flat line inside a "
-               f"narrow band means the study has enough samples for the mean; the 95 % characteristic value "
-               f"needs many more.")
+    caption = (
+        f"Running mean of the dynamic amplification factor (line) and its {100 * confidence:g} % "
+        f"Student-t confidence interval (shaded) against the number of samples"
+        f"{' (samples in random order)' if shuffle_seed is not None else ' (study order)'}, at every "
+        f"station. Final: {'; '.join(finals) if finals else 'not enough samples'}. A flat line inside a "
+        f"narrow band means the study has enough samples for the mean; the 95 % characteristic value "
+        f"needs many more."
+    )
     return _finish(fig, caption, path)
 
 
 # --------------------------------------------------------------------------- solve time
+
 
 def plot_solve_time(samples: xr.Dataset, bins: int = 30, path=None, outlier_factor: float = 10.0) -> Figure:
     """Histogram of the wall time per sample, on a logarithmic time axis.
@@ -879,18 +1036,22 @@ def plot_solve_time(samples: xr.Dataset, bins: int = 30, path=None, outlier_fact
         ax.hist(v, bins=edges, color=color, alpha=0.45, label=f"{names[k]} (median {med:.3g} s)")
         ax.hist(v, bins=edges, color=color, histtype="step", linewidth=1.2)
         ax.axvline(med, color=color, linestyle="--", linewidth=1.0)
-        parts.append(f"{names[k]}: median {med:.3g} s, total {np.sum(v):.4g} s, {slow} sample(s) slower than "
-                     f"{outlier_factor:g} x the median")
+        parts.append(
+            f"{names[k]}: median {med:.3g} s, total {np.sum(v):.4g} s, {slow} sample(s) slower than "
+            f"{outlier_factor:g} x the median"
+        )
     ax.set_xscale("log")
     ax.set_xlabel("Wall time per sample [s] (logarithmic)")
     ax.set_ylabel("Number of samples")
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize="small")
     n = max(v.size for v in data.values())
-    caption = (f"Wall time per sample of {n} samples on a logarithmic axis, dashed: medians ({'; '.join(parts)}). "
-               f"The slowest samples include each worker's first solves, which load the compiled kernels; "
-               f"the difference between the two histograms is the event set-up and response recovery "
-               f"outside the solver kernel.")
+    caption = (
+        f"Wall time per sample of {n} samples on a logarithmic axis, dashed: medians ({'; '.join(parts)}). "
+        f"The slowest samples include each worker's first solves, which load the compiled kernels; "
+        f"the difference between the two histograms is the event set-up and response recovery "
+        f"outside the solver kernel."
+    )
     return _finish(fig, caption, path)
 
 
@@ -911,8 +1072,6 @@ def plot_roughness_psd(realizations: dict, path=None) -> Figure:
         lanes (:func:`bridgevbi.study.roughness.periodogram`, Welch, log-binned), the class's
         geometric-mean PSD :math:`G_d(n_0)(n/n_0)^{-2}` and the class limits (factor 2).
     """
-    from bridgevbi.study.roughness import class_psd, periodogram
-
     if not realizations:
         raise ValueError("realizations: expected at least one bridge")
     fig, grid = _grid(1, len(realizations), width=5.0, height=4.0)
@@ -933,24 +1092,34 @@ def plot_roughness_psd(realizations: dict, path=None) -> Figure:
                 if sel.any():
                     centres.append(float(np.exp(np.mean(np.log(n[sel])))))
                     means.append(float(np.mean(g[sel])))
-            ax.loglog(centres, means, "o", ms=3, color=color,
-                      label=f"class {letter}: {e.shape[0]} x {e.shape[1]} profiles")
+            ax.loglog(
+                centres,
+                means,
+                "o",
+                ms=3,
+                color=color,
+                label=f"class {letter}: {e.shape[0]} x {e.shape[1]} profiles",
+            )
             ref = class_psd(letter, edges)
             ax.loglog(edges, ref, "-", color=color, lw=1.2)
             ax.fill_between(edges, ref / 2, ref * 2, color=color, alpha=0.12, lw=0)
-            within = np.mean((np.asarray(means) >= class_psd(letter, np.asarray(centres)) / 2)
-                             & (np.asarray(means) <= class_psd(letter, np.asarray(centres)) * 2))
+            within = np.mean(
+                (np.asarray(means) >= class_psd(letter, np.asarray(centres)) / 2)
+                & (np.asarray(means) <= class_psd(letter, np.asarray(centres)) * 2)
+            )
             parts.append(f"{bridge} class {letter}: {100 * within:.0f} % of the bins within the class limits")
         ax.set_xlabel("Spatial frequency n [cycles/m]")
         ax.set_ylabel("Displacement PSD G_d(n) [m^3]")
         ax.set_title(f"{bridge}: {x[-1] - x[0]:.0f} m of road, dx = {dx:g} m", fontsize="medium")
         ax.grid(alpha=0.3, which="both")
         ax.legend(fontsize="small")
-    caption = ("Road roughness realizations of the study: the Welch estimate (scipy.signal.welch, one "
-               "Hann-windowed segment per profile) averaged over "
-               "realizations and lanes, in logarithmic bins (dots), against the ISO 8608 class "
-               "mean G_d(n_0)(n/n_0)^-2 (line) and the class limits, a factor 2 either side (band). "
-               "The lowest bins, at wavelengths comparable to the road length and near the band's lower "
-               "limit (0.01 cycles/m), fall below the line: the window and the finite length smear the "
-               "band edge. " + "; ".join(parts) + ".")
+    caption = (
+        "Road roughness realizations of the study: the Welch estimate (scipy.signal.welch, one "
+        "Hann-windowed segment per profile) averaged over "
+        "realizations and lanes, in logarithmic bins (dots), against the ISO 8608 class "
+        "mean G_d(n_0)(n/n_0)^-2 (line) and the class limits, a factor 2 either side (band). "
+        "The lowest bins, at wavelengths comparable to the road length and near the band's lower "
+        "limit (0.01 cycles/m), fall below the line: the window and the finite length smear the "
+        "band edge. " + "; ".join(parts) + "."
+    )
     return _finish(fig, caption, path)

@@ -17,9 +17,9 @@ traffic  →  modal  →  events  →  roughness  →  design  →  solve  →  
   :func:`bridgevbi.study.runner.run_samples`, aggregated into ``samples.nc``;
 * :func:`tables_stage`, :func:`figures_stage`: tables (CSV, Markdown) and figures (PNG).
 
-Seeds: the study seed's spawn keys (0, ...) seed the traffic streams, (1, ...) the solves
-and (2, b, c, r) the roughness realization r of class c on bridge b, so no two share
-random numbers; with the roughness stage every sample's surface is one of those
+Seeds (:mod:`bridgevbi.study.seeds`): the study seed's spawn keys (0, ...) seed the
+traffic streams, (1, ...) the solves and (2, b, c, r) the roughness realization r of class
+c on bridge b, so no two share random numbers; with the roughness stage every sample's surface is one of those
 realizations (``roughness_realization`` and ``roughness_seed_spawn_key`` in
 ``samples.nc``), without it sample i's roughness comes from the i-th child of the solve
 root; either way the results do not depend on the number of workers or chunks.
@@ -27,17 +27,52 @@ root; either way the results do not depend on the number of workers or chunks.
 
 from __future__ import annotations
 
+import csv
 import json
 import logging
 import sys
 import warnings
 from contextlib import contextmanager
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+import xarray as xr
 
 from bridgevbi.errors import OutputError, ScenarioError
 from bridgevbi.io import write_netcdf_atomic, write_text_atomic
+from bridgevbi.study.chunks import combine_histories
+from bridgevbi.study.design import Design, deck_extent, deck_length
+from bridgevbi.study.roughness import realizations, road_extent
+from bridgevbi.study.runner import SampleError, run_samples
+from bridgevbi.study.seeds import solve_root, traffic_seed
+from bridgevbi.study.timing import TIMING_FIELDS, timing_markdown
+from bridgevbi.traffic.events import cut_events, events_to_scenarios
+from bridgevbi.traffic.table import loaded_fractions, read_frame, read_table, write_frame, write_table
+
+__all__ = [
+    "FIGURES",
+    "TABLES",
+    "TIMING_FIELDS",
+    "WIM_OPTIONS",
+    "bridge_scenario_section",
+    "deck_extent",
+    "deck_length",
+    "design_stage",
+    "events_stage",
+    "figures_stage",
+    "fundamental_frequencies",
+    "modal_stage",
+    "roughness_stage",
+    "solve_stage",
+    "stage_errors",
+    "study_lanes",
+    "tables_stage",
+    "timing_markdown",
+    "traffic_seed",
+    "traffic_stage",
+    "wim_stream",
+]
 
 
 @contextmanager
@@ -52,8 +87,6 @@ def stage_errors(log_path=None):
     the process exits with status 1, so Snakemake marks the job failed and removes its
     outputs.  Other exceptions are bugs and keep their traceback.
     """
-    from bridgevbi.study.runner import SampleError
-
     try:
         yield
     except (ScenarioError, SampleError, OutputError) as exc:
@@ -65,23 +98,20 @@ def stage_errors(log_path=None):
         raise SystemExit(1) from None
 
 
-def _roots(seed: int):
-    traffic_root, solve_root = np.random.SeedSequence(int(seed)).spawn(2)
-    return traffic_root, solve_root
-
-
-def traffic_seed(study_seed: int, index: int, n_streams: int) -> int:
-    """Integer seed of traffic stream ``index`` (of ``n_streams``) of a study."""
-    child = _roots(study_seed)[0].spawn(n_streams)[index]
-    return int(child.generate_state(1, dtype=np.uint32)[0])
-
-
 #: Keys of a study ``traffic`` entry that only a WIM stream takes, and their defaults.
 WIM_OPTIONS = {"bad_rows": "error", "speed_unit": "m/s", "misfit_warning": 1.0}
 
 
-def traffic_stage(sampler_config: dict | None, study_seed: int, index: int, n_streams: int, output,
-                  wim: dict | None = None, stream: str = "", base_dir=".") -> Path:
+def traffic_stage(
+    sampler_config: dict | None,
+    study_seed: int,
+    index: int,
+    n_streams: int,
+    output,
+    wim: dict | None = None,
+    stream: str = "",
+    base_dir=".",
+) -> Path:
     """Write one traffic stream's table (Parquet): sampled, or read from a WIM file.
 
     Parameters
@@ -98,12 +128,11 @@ def traffic_stage(sampler_config: dict | None, study_seed: int, index: int, n_st
     stream : str
         The stream's name, for error keys ``traffic[<stream>].<key>``.
     """
-    from bridgevbi.traffic.table import write_table
-
     if wim is not None:
         if sampler_config:
             raise ScenarioError(f"traffic[{stream}]", "give either sampler or wim, not both")
         return write_table(wim_stream(wim, stream, base_dir), output)
+    # deferred: the sampler pulls in scipy.stats (about 1 s), which only a sampled stream needs
     from bridgevbi.traffic.sampler import sample_traffic
 
     config = dict(sampler_config or {})
@@ -114,33 +143,56 @@ def traffic_stage(sampler_config: dict | None, study_seed: int, index: int, n_st
 
 def wim_stream(entry: dict, stream: str = "", base_dir="."):
     """The traffic table of a study's WIM entry (see :func:`traffic_stage`)."""
+    # deferred: the WIM reader pulls in scipy.stats (about 1 s), which only a WIM stream needs
     from bridgevbi.traffic.wim import read_wim_csv
 
     unknown = sorted(set(entry) - set(WIM_OPTIONS) - {"wim"})
     if unknown:
-        raise ScenarioError(f"traffic[{stream}].{unknown[0]}", f"not a WIM option; expected {sorted(WIM_OPTIONS)}")
+        raise ScenarioError(
+            f"traffic[{stream}].{unknown[0]}", f"not a WIM option; expected {sorted(WIM_OPTIONS)}"
+        )
     opts = {**WIM_OPTIONS, **{k: v for k, v in entry.items() if k in WIM_OPTIONS}}
     path = Path(base_dir) / str(entry["wim"])
     log = logging.getLogger("bridgevbi.study")
     try:
         with warnings.catch_warnings():
-            warnings.simplefilter("ignore", UserWarning)   # logged row by row below
-            table, report = read_wim_csv(path, bad_rows=opts["bad_rows"], speed_unit=opts["speed_unit"],
-                                         misfit_warning_m=opts["misfit_warning"],
-                                         skip_hint=f"traffic[{stream}].bad_rows: skip")
+            warnings.simplefilter("ignore", UserWarning)  # logged row by row below
+            table, report = read_wim_csv(
+                path,
+                bad_rows=opts["bad_rows"],
+                speed_unit=opts["speed_unit"],
+                misfit_warning_m=opts["misfit_warning"],
+                skip_hint=f"traffic[{stream}].bad_rows: skip",
+            )
     except ScenarioError as exc:
-        key = {"bad_rows": "bad_rows", "speed_unit": "speed_unit", "misfit_warning_m": "misfit_warning",
-               "wim": "wim", "models": "wim"}.get(exc.key)
-        if key is None:     # a file-level message keyed by the path
+        key = {
+            "bad_rows": "bad_rows",
+            "speed_unit": "speed_unit",
+            "misfit_warning_m": "misfit_warning",
+            "wim": "wim",
+            "models": "wim",
+        }.get(exc.key)
+        if key is None:  # a file-level message keyed by the path
             raise ScenarioError(f"traffic[{stream}].wim", f"{exc.key}: {exc.message}") from None
         raise ScenarioError(f"traffic[{stream}].{key}", exc.message) from None
-    log.info("WIM %s: %d rows, %d vehicles, %d bad rows skipped, models %s", path, report["rows"],
-             report["vehicles"], report["skipped"], report["models"])
+    log.info(
+        "WIM %s: %d rows, %d vehicles, %d bad rows skipped, models %s",
+        path,
+        report["rows"],
+        report["vehicles"],
+        report["skipped"],
+        report["models"],
+    )
     for bad in report["bad_rows"]:
         log.warning("WIM %s line %d skipped: %s", path, bad["line"], bad["message"])
     for m in report["misfits"]:
-        log.warning("WIM %s line %d: axle spacings misfit model %s by %.2f m RMS", path, m["line"],
-                    m["model"], m["misfit_m"])
+        log.warning(
+            "WIM %s line %d: axle spacings misfit model %s by %.2f m RMS",
+            path,
+            m["line"],
+            m["model"],
+            m["misfit_m"],
+        )
     if not len(table):
         raise ScenarioError(f"traffic[{stream}].wim", f"{path}: no vehicles")
     return table
@@ -156,6 +208,7 @@ def modal_stage(bridge: dict, output, base_dir=".") -> Path:
 
     A built-in beam's output ``stations`` become nodes of its mesh, so that its influence
     lines are exact there (:func:`bridgevbi.simulation.build_bridge`)."""
+    # deferred: the beam model pulls in scipy.linalg (about 0.5 s), which only this stage needs
     from bridgevbi.bridge.build import build_bridge
 
     spec = bridge_scenario_section(bridge)
@@ -167,9 +220,10 @@ def modal_stage(bridge: dict, output, base_dir=".") -> Path:
         # any solve (a built-in beam's are checked with the config)
         for j, x in enumerate(stations):
             if not model.start <= float(x) <= model.end:
-                raise ScenarioError(f"bridges[{name}].stations[{j}]",
-                                    f"{x} m is off the deck of the modal model "
-                                    f"[{model.start:g}, {model.end:g}] m")
+                raise ScenarioError(
+                    f"bridges[{name}].stations[{j}]",
+                    f"{x} m is off the deck of the modal model [{model.start:g}, {model.end:g}] m",
+                )
         try:
             model.check_stations(stations)
         except ScenarioError as exc:
@@ -188,22 +242,29 @@ def roughness_stage(config: dict, bridge_name: str, modal_path, output, summarie
     events in the design, at most ``events_per_bridge`` from each stream of
     ``summaries``, the event summary files of its streams, so that every sample has its
     own surface), one profile per lane of the study's traffic, over the deck, the
-    approaches (``lead_in_length``) and a margin.
+    approaches (``lead_in_length``) and a margin.  The seeds are the study's roughness
+    stream (:data:`bridgevbi.study.seeds.ROUGHNESS`), keyed by the bridge's position in
+    ``config["bridges"]``.
     """
-    from bridgevbi.study.roughness import realizations, road_extent
-
     names = [b["name"] for b in config["bridges"]]
     if bridge_name not in names:
         raise ScenarioError("bridges", f"no bridge named {bridge_name!r}")
     n = config.get("roughness_realizations")
     if n is None:
-        from bridgevbi.traffic.table import read_frame
-
         per = int(config["events_per_bridge"])
-        n = max(1, sum(min(per, len(read_frame(p))) for p in summaries)) if summaries else \
-            per * len(config["traffic"])
-    ds = realizations(config["seed"], names.index(bridge_name), config["road_classes"], int(n),
-                      study_lanes(config), *road_extent(*deck_extent(modal_path), config["lead_in_length"]))
+        n = (
+            max(1, sum(min(per, len(read_frame(p))) for p in summaries))
+            if summaries
+            else per * len(config["traffic"])
+        )
+    ds = realizations(
+        config["seed"],
+        names.index(bridge_name),
+        config["road_classes"],
+        int(n),
+        study_lanes(config),
+        *road_extent(*deck_extent(modal_path), config["lead_in_length"]),
+    )
     ds.attrs["bridge_name"] = bridge_name
     return write_netcdf_atomic(ds, output)
 
@@ -225,8 +286,6 @@ def study_lanes(config: dict, base_dir=".") -> int:
 def _wim_highest_lane(path) -> int:
     """Highest valid lane index in a WIM CSV's ``lane`` column (bad values are the traffic
     stage's to report), 0 if there is none."""
-    import csv
-
     highest = 0
     try:
         with open(path, newline="", encoding="utf-8-sig") as fh:
@@ -240,56 +299,51 @@ def _wim_highest_lane(path) -> int:
     return highest
 
 
-def deck_extent(modal_path) -> tuple[float, float]:
-    """First and last station [m] of a modal dataset: the ends of the deck."""
-    import xarray as xr
-
-    with xr.open_dataset(modal_path) as ds:
-        x = ds["x"].values
-    return float(x[0]), float(x[-1])
-
-
-def deck_length(modal_path) -> float:
-    """Deck length [m] of a modal dataset (first to last station)."""
-    start, end = deck_extent(modal_path)
-    return end - start
-
-
-def events_stage(traffic_path, modal_path, output, summary_output, lead_in_length=50.0,
-                 events: dict | None = None, stream: str = ""):
+def events_stage(
+    traffic_path,
+    modal_path,
+    output,
+    summary_output,
+    lead_in_length=50.0,
+    events: dict | None = None,
+    stream: str = "",
+):
     """Cut a traffic stream into events for one bridge; write vehicles and summary.
 
     ``events`` is the stream's ``events`` config entry, ``{"method": "presence"}``
     (default) or ``{"method": "platoon", "vehicles_per_event": n}``
     (:func:`bridgevbi.traffic.events.cut_events`); ``stream`` names the stream in errors."""
-    from bridgevbi.traffic.events import cut_events
-    from bridgevbi.traffic.table import read_table, write_frame
-
     events = dict(events or {})
     method = events.pop("method", "presence")
     n = events.pop("vehicles_per_event", None)
     if events:
-        raise ScenarioError(f"traffic[{stream}].events", f"unknown keys {sorted(events)}; expected method, "
-                                                "vehicles_per_event")
+        raise ScenarioError(
+            f"traffic[{stream}].events", f"unknown keys {sorted(events)}; expected method, vehicles_per_event"
+        )
     table = read_table(traffic_path)
     try:
-        vehicles, summary = cut_events(table, deck_length(modal_path), lead_in_length=lead_in_length,
-                                       method=method, vehicles_per_event=n)
+        vehicles, summary = cut_events(
+            table, deck_length(modal_path), lead_in_length=lead_in_length, method=method, vehicles_per_event=n
+        )
     except ScenarioError as exc:
         if exc.key not in ("method", "vehicles_per_event"):
             raise
         raise ScenarioError(f"traffic[{stream}].events.{exc.key}", exc.message) from None
     if summary.empty:
-        raise ScenarioError(f"traffic[{stream}].events.vehicles_per_event" if method == "platoon"
-                            else f"traffic[{stream}].sampler",
-                            f"the stream of {len(table)} vehicles gives no events"
-                            + (f" (a platoon needs {n} vehicles)" if method == "platoon" else ""))
+        raise ScenarioError(
+            f"traffic[{stream}].events.vehicles_per_event"
+            if method == "platoon"
+            else f"traffic[{stream}].sampler",
+            f"the stream of {len(table)} vehicles gives no events"
+            + (f" (a platoon needs {n} vehicles)" if method == "platoon" else ""),
+        )
     write_frame(summary, summary_output)
     return write_frame(vehicles, output)
 
 
-def design_stage(config: dict, events: dict, summaries: dict, modal: dict, output,
-                 roughness: dict | None = None) -> Path:
+def design_stage(
+    config: dict, events: dict, summaries: dict, modal: dict, output, roughness: dict | None = None
+) -> Path:
     """The sample design: for each bridge, its events (at most ``events_per_bridge`` per
     traffic stream, in stream order) × the study's road classes.
 
@@ -310,14 +364,12 @@ def design_stage(config: dict, events: dict, summaries: dict, modal: dict, outpu
         ``{bridge: path}`` of the roughness realization files.
     output : path
         JSON file: ``{"scenarios": [...], "metadata": [...], "keep_histories": [...],
-        "input_files": [...]}``.
+        "input_files": [...]}`` (:class:`bridgevbi.study.design.Design`), its paths relative
+        to the folder of ``output``, the study folder.
     """
-    import xarray as xr
-
-    from bridgevbi.traffic.events import events_to_scenarios
-    from bridgevbi.traffic.table import loaded_fractions, read_frame
-
-    scenarios, metadata, keep = [], [], []
+    scenarios: list[dict] = []
+    metadata: list[dict] = []
+    keep: list[int] = []
     per = int(config["events_per_bridge"])
     classes = list(config["road_classes"])
     n_streams = len(config["traffic"])
@@ -329,7 +381,7 @@ def design_stage(config: dict, events: dict, summaries: dict, modal: dict, outpu
             with xr.open_dataset(surfaces) as rds:
                 n_real = rds.sizes["realization"]
                 file_classes = [str(c) for c in rds["road_class"].values]
-                seed_keys = rds["seed_spawn_key"].values.astype(str)   # (road_class, realization)
+                seed_keys = rds["seed_spawn_key"].values.astype(str)  # (road_class, realization)
             missing = [c for c in classes if c not in file_classes]
             if missing:
                 raise ScenarioError("road_classes", f"{surfaces} has no realizations of class(es) {missing}")
@@ -347,34 +399,50 @@ def design_stage(config: dict, events: dict, summaries: dict, modal: dict, outpu
             summary = read_frame(summaries[(name, tname)]).set_index("event_id")
             ids = sorted(vehicles["event_id"].unique())[:per]
             chosen = vehicles[vehicles["event_id"].isin(ids)]
-            output_section = {"vehicle_response": False}
+            output_section: dict[str, Any] = {"vehicle_response": False}
             if bridge.get("stations"):
                 output_section["stations"] = list(bridge["stations"])
             for road_class in classes:
                 road = {"roughness": road_class, "approach_length": float(config["lead_in_length"])}
-                for k, (sc, eid) in enumerate(zip(events_to_scenarios(chosen, bridge_section, road,
-                                                                      dict(config["solver"]), output_section),
-                                                  ids)):
+                for k, (sc, eid) in enumerate(
+                    zip(
+                        events_to_scenarios(
+                            chosen, bridge_section, road, dict(config["solver"]), output_section
+                        ),
+                        ids,
+                    )
+                ):
                     rows = chosen[chosen["event_id"] == eid]
                     fractions = loaded_fractions(rows)
                     realization, spawn_key = -1, ""
                     if surfaces is not None:
                         realization = (event_offset + k) % n_real
-                        sc["road"]["roughness"] = {"file": surfaces, "class": road_class,
-                                                   "realization": realization}
+                        sc["road"]["roughness"] = {
+                            "file": surfaces,
+                            "class": road_class,
+                            "realization": realization,
+                        }
                         spawn_key = str(seed_keys[file_classes.index(road_class), realization])
                     scenarios.append(sc)
-                    metadata.append({
-                        "bridge": name, "traffic": tname, "event_id": int(eid),
-                        "event_type": str(summary.loc[eid, "event_type"]),
-                        "road_class": road_class,
-                        "speed_kmh": float(3.6 * rows["speed_mps"].mean()),
-                        "traffic_seed": stream_seed,
-                        "min_loaded_fraction": float(np.min(fractions)) if fractions.size else float("nan"),
-                        "mean_loaded_fraction": float(np.mean(fractions)) if fractions.size else float("nan"),
-                        "roughness_realization": int(realization),
-                        "roughness_seed_spawn_key": spawn_key,
-                    })
+                    metadata.append(
+                        {
+                            "bridge": name,
+                            "traffic": tname,
+                            "event_id": int(eid),
+                            "event_type": str(summary.loc[eid, "event_type"]),
+                            "road_class": road_class,
+                            "speed_kmh": float(3.6 * rows["speed_mps"].mean()),
+                            "traffic_seed": stream_seed,
+                            "min_loaded_fraction": float(np.min(fractions))
+                            if fractions.size
+                            else float("nan"),
+                            "mean_loaded_fraction": float(np.mean(fractions))
+                            if fractions.size
+                            else float("nan"),
+                            "roughness_realization": int(realization),
+                            "roughness_seed_spawn_key": spawn_key,
+                        }
+                    )
             event_offset += len(ids)
         n_bridge = len(scenarios) - first_of_bridge
         k = min(int(config["keep_histories"]), n_bridge)
@@ -383,67 +451,53 @@ def design_stage(config: dict, events: dict, summaries: dict, modal: dict, outpu
     if not scenarios:
         raise ScenarioError("events_per_bridge", "the design has no samples")
     inputs = list(modal.values()) + list((roughness or {}).values())
-    payload = {"scenarios": scenarios, "metadata": metadata, "keep_histories": keep,
-               "input_files": sorted({str(Path(p).resolve()) for p in inputs})}
-    return _write_json_atomic(payload, output)
+    design = Design(scenarios, metadata, keep, sorted({str(Path(p).resolve()) for p in inputs}))
+    return design.write(output)
 
 
-def _write_json_atomic(payload, output) -> Path:
-    return write_text_atomic(output, json.dumps(payload, indent=1, default=str))
-
-
-TIMING_FIELDS = (
-    ("n_samples_computed", "samples solved in this run", "1"),
-    ("n_chunks_reused", "chunks reused from an earlier run", "1"),
-    ("worker_slots", "worker processes", "1"),
-    ("solve_wall_time_s", "solve stage wall time", "s"),
-    ("throughput_samples_per_s", "throughput", "samples/s"),
-    ("simulate_time_s", "time in simulate(), all workers", "s"),
-    ("kernel_time_s", "of which in the solver kernel", "s"),
-    ("outside_simulate_share", "share of the core time outside simulate() (dask, I/O, summaries, idle)", "1"),
-    ("dask_io_share", "share of the core time in dask and I/O (breakdown below)", "1"),
-    ("cluster_start_time_s", "dask cluster start", "s"),
-    ("write_time_s", "chunk and history writes", "s"),
-)
-
-
-def timing_markdown(attrs: dict) -> str:
-    """The solve stage's timing (``run_samples`` attrs) as Markdown: the headline figures
-    and, when samples were solved, the breakdown of the core time outside simulate()."""
-    from bridgevbi.study.runner import overhead_markdown
-
-    rows = ["| quantity | value | unit |", "| :-- | --: | :-- |"]
-    for key, text, unit in TIMING_FIELDS:
-        if key in attrs:
-            value = float(attrs[key])
-            rows.append(f"| {text} | {value:.4g} | {unit} |")
-    text = "\n".join(rows) + "\n"
-    if any(k.startswith("overhead_") for k in attrs):
-        text += ("\nCore time (worker slots × wall time) outside simulate(), by part:\n\n"
-                 + overhead_markdown(attrs))
-    return text
-
-
-def solve_stage(design_path, samples_output, histories_output, chunk_dir, study_seed: int,
-                n_workers: int = 1, scheduler_address=None, chunk_size: int = 50, log=None,
-                config: dict | None = None, timing_output=None):
+def solve_stage(
+    design_path,
+    samples_output,
+    histories_output,
+    chunk_dir,
+    study_seed: int,
+    n_workers: int = 1,
+    scheduler_address=None,
+    chunk_size: int = 50,
+    log=None,
+    config: dict | None = None,
+    timing_output=None,
+):
     """Solve every sample of the design and write ``samples.nc``, ``histories.nc`` and,
-    optionally, the timing table (Markdown) for the report."""
-    from bridgevbi.study.runner import combine_histories, run_samples
+    optionally, the timing table (Markdown) for the report.
 
-    with open(design_path) as fh:
-        design = json.load(fh)
-    samples = run_samples(design["scenarios"], chunk_dir, chunk_size=chunk_size,
-                          n_workers=n_workers, scheduler_address=scheduler_address,
-                          metadata=design["metadata"], keep_histories=design["keep_histories"],
-                          log=log, seed=_roots(study_seed)[1], input_files=design["input_files"])
-    if any("file" in (sc.get("road", {}).get("roughness") or {}) for sc in design["scenarios"]
-           if isinstance(sc.get("road", {}).get("roughness"), dict)):
+    The design's relative paths refer to its folder (the study folder) and enter the
+    chunk fingerprints as they are, so a study folder that moves keeps its chunks."""
+    design = Design.read(design_path)
+    samples = run_samples(
+        design.scenarios,
+        chunk_dir,
+        chunk_size=chunk_size,
+        n_workers=n_workers,
+        scheduler_address=scheduler_address,
+        metadata=design.metadata,
+        keep_histories=design.keep_histories,
+        log=log,
+        seed=solve_root(study_seed),
+        input_files=design.input_files,
+        base_dir=Path(design_path).parent,
+    )
+    if any(
+        "file" in (sc.get("road", {}).get("roughness") or {})
+        for sc in design.scenarios
+        if isinstance(sc.get("road", {}).get("roughness"), dict)
+    ):
         samples.attrs["seed_rule"] = (
             "road roughness of sample i: realization roughness_realization[i] of its road_class in "
             "the bridge's roughness file (results/<study>/roughness/<bridge>.nc), generated with "
             "numpy.random.default_rng(SeedSequence(study_seed, spawn_key=roughness_seed_spawn_key[i])) "
-            "by bridgevbi.study.roughness; traffic stream seeds in traffic_seed")
+            "by bridgevbi.study.roughness; traffic stream seeds in traffic_seed"
+        )
     if config is not None:
         samples.attrs["study_config"] = json.dumps(config, default=str)
     write_netcdf_atomic(samples, samples_output)
@@ -456,8 +510,6 @@ def solve_stage(design_path, samples_output, histories_output, chunk_dir, study_
 
 def fundamental_frequencies(modal: dict) -> dict:
     """``{bridge: f1 [Hz]}`` from the modal datasets ``{bridge: path}``."""
-    import xarray as xr
-
     out = {}
     for name, path in modal.items():
         with xr.open_dataset(path) as ds:
@@ -466,18 +518,25 @@ def fundamental_frequencies(modal: dict) -> dict:
 
 
 TABLES = ("daf_summary", "multiple_presence", "code_comparison")
-FIGURES = ("daf_by_road_class", "daf_vs_speed", "daf_vs_weight", "dynamic_increment", "convergence",
-           "solve_time", "roughness_psd")
+FIGURES = (
+    "daf_by_road_class",
+    "daf_vs_speed",
+    "daf_vs_weight",
+    "dynamic_increment",
+    "convergence",
+    "solve_time",
+    "roughness_psd",
+)
 
 
-def tables_stage(samples_path, modal: dict, outputs: dict, n_axles: int = 3,
-                 heavy_event_quantile: float = 0.9):
+def tables_stage(
+    samples_path, modal: dict, outputs: dict, n_axles: int = 3, heavy_event_quantile: float = 0.9
+):
     """Write the study tables (CSV and Markdown): ``outputs`` maps each name of
     :data:`TABLES` to its path without suffix.  The CSVs hold every group (plain
     :func:`pandas.read_csv`); ``daf_summary.md`` the headline rows per bridge, station and
     response, with the study's settings above them."""
-    import xarray as xr
-
+    # deferred: the tables pull in scipy.stats (about 1 s), which only this stage needs
     from bridgevbi.study import tables
 
     samples = xr.load_dataset(samples_path)
@@ -485,20 +544,36 @@ def tables_stage(samples_path, modal: dict, outputs: dict, n_axles: int = 3,
     frames = {
         "daf_summary": summary,
         "multiple_presence": tables.multiple_presence(samples),
-        "code_comparison": tables.code_comparison(samples, fundamental_frequencies(modal),
-                                                  n_axles=n_axles, heavy_event_quantile=heavy_event_quantile),
+        "code_comparison": tables.code_comparison(
+            samples,
+            fundamental_frequencies(modal),
+            n_axles=n_axles,
+            heavy_event_quantile=heavy_event_quantile,
+        ),
     }
-    metadata = {"samples": Path(samples_path).name, "number of samples": int(samples.sizes.get("sample", 1)),
-                "heavy_event_quantile": float(heavy_event_quantile),
-                "bridgevbi_version": samples.attrs.get("bridgevbi_version", ""),
-                "git_commit": samples.attrs.get("git_commit", "")}
+    metadata = {
+        "samples": Path(samples_path).name,
+        "number of samples": int(samples.sizes.get("sample", 1)),
+        "heavy_event_quantile": float(heavy_event_quantile),
+        "bridgevbi_version": samples.attrs.get("bridgevbi_version", ""),
+        "git_commit": samples.attrs.get("git_commit", ""),
+    }
     markdown = {"daf_summary": tables.headline_markdown(summary)}
-    return {name: tables.write_table(frames[name], outputs[name], markdown=markdown.get(name), metadata=metadata)
-            for name in TABLES}
+    return {
+        name: tables.write_table(frames[name], outputs[name], markdown=markdown.get(name), metadata=metadata)
+        for name in TABLES
+    }
 
 
-def figures_stage(samples_path, design_path, outputs: dict, history_outputs: dict, seed: int = 0,
-                  roughness: dict | None = None, heavy_event_quantile: float = 0.9):
+def figures_stage(
+    samples_path,
+    design_path,
+    outputs: dict,
+    history_outputs: dict,
+    seed: int = 0,
+    roughness: dict | None = None,
+    heavy_event_quantile: float = 0.9,
+):
     """Write the study figures (PNG): ``outputs`` maps each name of :data:`FIGURES` to a
     path, ``history_outputs`` each bridge to the path of its representative time history;
     ``roughness`` maps each bridge to its roughness realizations file (required for the
@@ -507,9 +582,9 @@ def figures_stage(samples_path, design_path, outputs: dict, history_outputs: dic
     The representative event of a bridge (:func:`bridgevbi.study.figures.representative_samples`:
     the median DAF of its heavy events) is simulated again from ``design_path`` (the
     study's ``design.json``; :func:`bridgevbi.study.figures.resimulate_sample` checks its
-    peaks against ``samples.nc``), so it need not be among the stored histories."""
-    import xarray as xr
-
+    peaks against ``samples.nc``), so it need not be among the stored histories; the
+    design's relative paths refer to its folder."""
+    # deferred: matplotlib (and scipy.stats through the tables), which only this stage needs
     from bridgevbi.study import figures
 
     samples = xr.load_dataset(samples_path)
@@ -524,16 +599,14 @@ def figures_stage(samples_path, design_path, outputs: dict, history_outputs: dic
     if "roughness_psd" in outputs:
         if not roughness:
             raise ScenarioError("roughness", "the roughness_psd figure needs the realization files")
-        figures.plot_roughness_psd({b: xr.load_dataset(p) for b, p in roughness.items()},
-                                   path=outputs["roughness_psd"])
+        figures.plot_roughness_psd(
+            {b: xr.load_dataset(p) for b, p in roughness.items()}, path=outputs["roughness_psd"]
+        )
     if not history_outputs:
         return
-    with open(design_path) as fh:
-        design = json.load(fh)
-    from bridgevbi.study.tables import governing_stations
-
+    design = Design.read(design_path).resolved(Path(design_path).parent).to_json()
     chosen = figures.representative_samples(samples, heavy_event_quantile=qh)
-    governing = governing_stations(samples)
+    governing = figures.governing_stations(samples)
     if "bridge" not in samples.variables and "" in chosen:
         chosen = {b: chosen[""] for b in history_outputs}
         governing = {(b, r): v for b in history_outputs for (_, r), v in governing.items()}
@@ -541,5 +614,10 @@ def figures_stage(samples_path, design_path, outputs: dict, history_outputs: dic
         if bridge not in chosen:
             raise ScenarioError("bridges", f"no sample with a finite displacement DAF on bridge {bridge!r}")
         event = figures.resimulate_sample(design, samples, chosen[bridge])
-        figures.plot_time_history(event, sample=chosen[bridge], label=bridge,
-                                  station=governing.get((bridge, "displacement")), path=path)
+        figures.plot_time_history(
+            event,
+            sample=chosen[bridge],
+            label=bridge,
+            station=governing.get((bridge, "displacement")),
+            path=path,
+        )

@@ -22,7 +22,10 @@ import xarray as xr
 SUMMARY_VARIABLES: dict[str, tuple[str, str]] = {
     "peak_displacement": ("m", "max |dynamic displacement| over the event"),
     "peak_static_displacement": ("m", "max |static displacement| over the event"),
-    "min_displacement": ("m", "minimum dynamic displacement, upward positive (the largest deflection is negative)"),
+    "min_displacement": (
+        "m",
+        "minimum dynamic displacement, upward positive (the largest deflection is negative)",
+    ),
     "min_static_displacement": ("m", "minimum static displacement, upward positive"),
     "daf_displacement": ("1", "max|dynamic| / max|static| displacement"),
     "peak_bending_moment": ("N m", "max |dynamic bending moment| over the event"),
@@ -32,8 +35,11 @@ SUMMARY_VARIABLES: dict[str, tuple[str, str]] = {
     "daf_bending_moment": ("1", "max|dynamic| / max|static| bending moment"),
     "contact_loss": ("1", "true if any wheel's contact force fell to zero or below (lift-off)"),
     "n_vehicles": ("1", "number of vehicles in the event"),
-    "max_vehicles_on_deck": ("1", "largest number of vehicles with a wheel on the deck at the same time "
-                                  "(-1 when the deck extent is unknown)"),
+    "max_vehicles_on_deck": (
+        "1",
+        "largest number of vehicles with a wheel on the deck at the same time "
+        "(-1 when the deck extent is unknown)",
+    ),
     "total_weight": ("N", "sum of the static axle loads of all vehicles of the event"),
     "mean_speed": ("m s-1", "mean over the vehicles of each vehicle's average speed over the event"),
     "solver_wall_time_s": ("s", "wall time of the time-integration kernel"),
@@ -48,10 +54,14 @@ OVERRIDABLE = frozenset({"mean_speed"})
 #: Units and description of the metadata entries the study design writes (others get a
 #: generic ``long_name``).
 METADATA_ATTRS: dict[str, tuple[str, str]] = {
-    "min_loaded_fraction": ("1", "smallest gross weight / legal (fully loaded) weight of its class "
-                                 "over the event's vehicles"),
-    "mean_loaded_fraction": ("1", "mean gross weight / legal (fully loaded) weight of its class "
-                                  "over the event's vehicles"),
+    "min_loaded_fraction": (
+        "1",
+        "smallest gross weight / legal (fully loaded) weight of its class over the event's vehicles",
+    ),
+    "mean_loaded_fraction": (
+        "1",
+        "mean gross weight / legal (fully loaded) weight of its class over the event's vehicles",
+    ),
     "traffic_seed": ("1", "seed of the traffic stream's sampler (-1: measured WIM stream, no seed)"),
 }
 
@@ -61,8 +71,9 @@ _RESERVED = frozenset({"station", "sample", "simulate_wall_time_s"})
 _HISTORY_VARIABLES = ("displacement", "bending_moment", "static_displacement", "static_bending_moment")
 
 
-def summarize_event(ds: xr.Dataset, metadata: dict | None = None, deck: tuple[float, float] | None = None
-                    ) -> xr.Dataset:
+def summarize_event(
+    ds: xr.Dataset, metadata: dict | None = None, deck: tuple[float, float] | None = None
+) -> xr.Dataset:
     """Reduce one event to one sample of peak responses, DAFs and metadata.
 
     Parameters
@@ -76,7 +87,8 @@ def summarize_event(ds: xr.Dataset, metadata: dict | None = None, deck: tuple[fl
         ``mean_speed`` (:data:`OVERRIDABLE`), which the metadata value then replaces.
     deck : (float, float), optional
         Deck extent ``(start, end)`` [m] for ``max_vehicles_on_deck``.  Default: the
-        dataset attrs ``deck_start``/``deck_end`` [m] (written by ``bridgevbi.simulate``) if present, else ``[0, sum(spans)]`` for
+        dataset attrs ``deck_start``/``deck_end`` [m] (written by ``bridgevbi.simulate``) if
+        present, else ``[0, sum(spans)]`` for
         a built-in beam (from the scenario in the attrs); for an imported modal model
         without those attrs the count is -1 (unknown).
 
@@ -98,8 +110,9 @@ def summarize_event(ds: xr.Dataset, metadata: dict | None = None, deck: tuple[fl
     return xr.Dataset(variables, coords={"station": station})
 
 
-def summary_variables(ds: xr.Dataset, metadata: dict | None = None,
-                      deck: tuple[float, float] | None = None) -> tuple[dict, tuple]:
+def summary_variables(
+    ds: xr.Dataset, metadata: dict | None = None, deck: tuple[float, float] | None = None
+) -> tuple[dict, tuple]:
     """The content of :func:`summarize_event` as ``{name: (dims, value, attrs)}`` and the
     station coordinate ``(dim, values, attrs)``, without building a Dataset: a study
     stacks thousands of these, and xarray's per-Dataset overhead would exceed the cost of
@@ -141,8 +154,11 @@ def summary_variables(ds: xr.Dataset, metadata: dict | None = None,
     for key, value in metadata.items():
         if (key in variables and key not in OVERRIDABLE) or key in _RESERVED:
             raise ValueError(f"metadata key {key!r} clashes with a computed summary variable or dimension")
-        attrs = ({"units": METADATA_ATTRS[key][0], "long_name": f"event metadata: {METADATA_ATTRS[key][1]}"}
-                 if key in METADATA_ATTRS else {"long_name": f"event metadata: {key}"})
+        attrs = (
+            {"units": METADATA_ATTRS[key][0], "long_name": f"event metadata: {METADATA_ATTRS[key][1]}"}
+            if key in METADATA_ATTRS
+            else {"long_name": f"event metadata: {key}"}
+        )
         variables[key] = ((), _metadata_scalar(key, value), attrs)
     return variables, ("station", var["station"].values, dict(var["station"].attrs))
 
@@ -174,8 +190,10 @@ def select_time_history(ds: xr.Dataset, stations=None) -> xr.Dataset:
         try:
             out = out.sel(station=wanted, method="nearest", tolerance=1e-6)
         except KeyError:
-            raise ValueError(f"stations {wanted.tolist()} are not all among the event's stations "
-                             f"{ds.station.values.tolist()} [m]") from None
+            raise ValueError(
+                f"stations {wanted.tolist()} are not all among the event's stations "
+                f"{ds.station.values.tolist()} [m]"
+            ) from None
     return out.copy(deep=True)
 
 
@@ -205,7 +223,7 @@ def _deck_extent(ds, deck):
         spans = json.loads(ds.attrs["scenario"])["bridge"]["spans"]
     except (KeyError, TypeError, ValueError):
         return None
-    return 0.0, float(np.sum(spans))  # the built-in beam starts at x = 0 (bridgevbi.beam)
+    return 0.0, float(np.sum(spans))  # the built-in beam starts at x = 0 (bridgevbi.bridge.beam)
 
 
 def _max_vehicles_on_deck(ds, deck):
@@ -224,4 +242,3 @@ def _mean_speed(ds):
     if t.size < 2 or x.shape[1] == 0:
         return np.nan
     return float(np.mean(np.abs(x[-1] - x[0]) / (t[-1] - t[0])))
-

@@ -38,7 +38,8 @@ Confidence interval on the mean
     any finite-variance distribution.
 Confidence interval on the characteristic value
     Distribution-free, from order statistics (:func:`quantile_interval`, the interval of
-    :func:`scipy.stats.quantile_test`; Conover 1999, sec. 3.2): the number K of DAFs below the true q-quantile is
+    :func:`scipy.stats.quantile_test`; Conover 1999, sec. 3.2): the number K of DAFs below the true
+    q-quantile is
     binomial(n, q), so :math:`[x_{(l)}, x_{(u)}]` covers it with probability
     :math:`B(u-1; n, q) - B(l-1; n, q) \ge c`, each tail at most (1-c)/2.  No random
     numbers.  A bound needs enough samples: the upper bound of the 95 % quantile at
@@ -67,6 +68,7 @@ from __future__ import annotations
 import itertools
 import math
 import numbers
+from collections.abc import Hashable
 from pathlib import Path
 
 import numpy as np
@@ -141,11 +143,12 @@ _PERCENTILES = (5.0, 50.0, 95.0)
 
 # --------------------------------------------------------------------------- long frame
 
+
 def speed_band_labels(edges) -> list[str]:
     """Labels of the speed bands ``[edges[i], edges[i+1])`` [km/h]: ``"30-50"``, and
     ``">=130"`` for an infinite upper edge."""
     edges = [float(e) for e in edges]
-    return [f">={lo:g}" if math.isinf(hi) else f"{lo:g}-{hi:g}" for lo, hi in zip(edges[:-1], edges[1:])]
+    return [f">={lo:g}" if math.isinf(hi) else f"{lo:g}-{hi:g}" for lo, hi in itertools.pairwise(edges)]
 
 
 def _speed_kmh(samples: xr.Dataset):
@@ -189,8 +192,9 @@ def _speed_bands(speed: np.ndarray, speed_bands):
     return labels, order
 
 
-def daf_frame(samples: xr.Dataset, speed_bands="auto",
-              heavy_event_quantile: float = HEAVY_EVENT_QUANTILE) -> pd.DataFrame:
+def daf_frame(
+    samples: xr.Dataset, speed_bands="auto", heavy_event_quantile: float = HEAVY_EVENT_QUANTILE
+) -> pd.DataFrame:
     """The DAFs of a study as a long table: one row per sample, station and response.
 
     Parameters
@@ -248,13 +252,24 @@ def daf_frame(samples: xr.Dataset, speed_bands="auto",
         if daf.ndim == 1:
             daf = daf[:, None]
         n_st = daf.shape[1]
-        st = np.asarray(stations, float) if stations is not None and n_st == len(stations) else np.full(n_st, np.nan)
-        cols = {"sample": np.repeat(sample_index, n_st), "station": np.tile(st, n),
-                "response": np.full(n * n_st, response, dtype=object), "daf": daf.reshape(-1)}
+        st = (
+            np.asarray(stations, float)
+            if stations is not None and n_st == len(stations)
+            else np.full(n_st, np.nan)
+        )
+        # keyed by variable name (xarray's names are Hashable)
+        cols: dict[Hashable, np.ndarray] = {
+            "sample": np.repeat(sample_index, n_st),
+            "station": np.tile(st, n),
+            "response": np.full(n * n_st, response, dtype=object),
+            "daf": daf.reshape(-1),
+        }
         if static_name in samples.variables:
             cols["peak_static"] = samples[static_name].transpose("sample", ...).values.reshape(-1)
             if PEAK_DYNAMIC[response] in samples.variables:
-                cols["peak_dynamic"] = samples[PEAK_DYNAMIC[response]].transpose("sample", ...).values.reshape(-1)
+                cols["peak_dynamic"] = (
+                    samples[PEAK_DYNAMIC[response]].transpose("sample", ...).values.reshape(-1)
+                )
                 cols["dynamic_increment"] = cols["peak_dynamic"] - cols["peak_static"]
         for name, values in scalars.items():
             cols[name] = np.repeat(values, n_st)
@@ -267,7 +282,8 @@ def daf_frame(samples: xr.Dataset, speed_bands="auto",
         # that "heavy" means the same events in every table row and figure panel
         keys = [k for k in ("bridge", "station", "response") if k in frame]
         threshold = frame.groupby(keys, sort=False, dropna=False)["peak_static"].transform(
-            lambda v: np.quantile(v[np.isfinite(v)], qh) if np.isfinite(v).any() else np.nan)
+            lambda v: np.quantile(v[np.isfinite(v)], qh) if np.isfinite(v).any() else np.nan
+        )
         frame["heavy_threshold"] = threshold.to_numpy(float)
         with np.errstate(invalid="ignore"):
             frame["heavy"] = frame["peak_static"].to_numpy(float) >= frame["heavy_threshold"].to_numpy(float)
@@ -304,6 +320,7 @@ def governing_stations(samples: xr.Dataset) -> dict[tuple, float]:
 
 
 # --------------------------------------------------------------------------- statistics
+
 
 def order_statistic_min_samples(q: float, confidence: float) -> tuple[int, int]:
     r"""Fewest samples for which the order-statistic interval on the q-quantile has a lower
@@ -362,11 +379,26 @@ def _group_stats(g: pd.DataFrame, q: float, confidence: float, min_interval: int
     if n >= min_interval:
         lo, hi = _t_interval(x, confidence)
         clo, chi = quantile_interval(x, q, confidence)
-    row = {"n": n, "mean": mean, "std": std, "mean_ci_low": lo, "mean_ci_high": hi,
-           "p05": p05, "p50": p50, "p95": p95, "characteristic": char,
-           "characteristic_ci_low": clo, "characteristic_ci_high": chi, "characteristic_normal": char_normal}
-    heavy = {"n_heavy": 0, "heavy_mean": math.nan, "heavy_mean_ci_low": math.nan,
-             "heavy_mean_ci_high": math.nan}
+    row = {
+        "n": n,
+        "mean": mean,
+        "std": std,
+        "mean_ci_low": lo,
+        "mean_ci_high": hi,
+        "p05": p05,
+        "p50": p50,
+        "p95": p95,
+        "characteristic": char,
+        "characteristic_ci_low": clo,
+        "characteristic_ci_high": chi,
+        "characteristic_normal": char_normal,
+    }
+    heavy = {
+        "n_heavy": 0,
+        "heavy_mean": math.nan,
+        "heavy_mean_ci_low": math.nan,
+        "heavy_mean_ci_high": math.nan,
+    }
     if "heavy" in g:
         xh = x[g["heavy"].to_numpy(bool)]
         heavy["n_heavy"] = xh.size
@@ -376,14 +408,20 @@ def _group_stats(g: pd.DataFrame, q: float, confidence: float, min_interval: int
             heavy["heavy_mean_ci_low"], heavy["heavy_mean_ci_high"] = _t_interval(xh, confidence)
     row.update(heavy)
     unit, scale = PHYSICAL_UNITS.get(str(g["response"].iloc[0]), ("", math.nan))
-    phys = {"unit": unit, "static_mean": math.nan, "heavy_static_threshold": math.nan,
-            "dynamic_increment_mean": math.nan, "dynamic_increment_p95": math.nan,
-            "heavy_dynamic_increment_mean": math.nan}
+    phys = {
+        "unit": unit,
+        "static_mean": math.nan,
+        "heavy_static_threshold": math.nan,
+        "dynamic_increment_mean": math.nan,
+        "dynamic_increment_p95": math.nan,
+        "heavy_dynamic_increment_mean": math.nan,
+    }
     if "peak_static" in g:
         phys["static_mean"] = scale * float(np.nanmean(g["peak_static"].to_numpy(float)))
     if "heavy_threshold" in g:
-        phys["heavy_static_threshold"] = scale * float(g["heavy_threshold"].iloc[0]) \
-            if g["heavy_threshold"].nunique() == 1 else math.nan
+        phys["heavy_static_threshold"] = (
+            scale * float(g["heavy_threshold"].iloc[0]) if g["heavy_threshold"].nunique() == 1 else math.nan
+        )
     if "dynamic_increment" in g:
         inc = scale * g["dynamic_increment"].to_numpy(float)
         if np.isfinite(inc).any():
@@ -397,11 +435,30 @@ def _group_stats(g: pd.DataFrame, q: float, confidence: float, min_interval: int
 
 
 #: Statistic columns of :func:`daf_summary`, in order.
-SUMMARY_COLUMNS = ["n", "mean", "std", "mean_ci_low", "mean_ci_high", "p05", "p50", "p95", "characteristic",
-                   "characteristic_ci_low", "characteristic_ci_high", "characteristic_normal",
-                   "n_heavy", "heavy_mean", "heavy_mean_ci_low", "heavy_mean_ci_high",
-                   "unit", "static_mean", "heavy_static_threshold", "dynamic_increment_mean",
-                   "dynamic_increment_p95", "heavy_dynamic_increment_mean"]
+SUMMARY_COLUMNS = [
+    "n",
+    "mean",
+    "std",
+    "mean_ci_low",
+    "mean_ci_high",
+    "p05",
+    "p50",
+    "p95",
+    "characteristic",
+    "characteristic_ci_low",
+    "characteristic_ci_high",
+    "characteristic_normal",
+    "n_heavy",
+    "heavy_mean",
+    "heavy_mean_ci_low",
+    "heavy_mean_ci_high",
+    "unit",
+    "static_mean",
+    "heavy_static_threshold",
+    "dynamic_increment_mean",
+    "dynamic_increment_p95",
+    "heavy_dynamic_increment_mean",
+]
 
 
 def _order_key(column: str, values, band_order):
@@ -420,8 +477,13 @@ def _order_key(column: str, values, band_order):
         rank = {v: i for i, v in enumerate(EVENT_TYPES)}
         real.sort(key=lambda v: (rank.get(v, len(rank)), str(v)))
     else:
-        real.sort(key=lambda v: (0, float(v), "") if isinstance(v, numbers.Real) and not isinstance(v, bool)
-                  else (1, 0.0, str(v)))
+        real.sort(
+            key=lambda v: (
+                (0, float(v), "")
+                if isinstance(v, numbers.Real) and not isinstance(v, bool)
+                else (1, 0.0, str(v))
+            )
+        )
     position = {v: i for i, v in enumerate(real + [ALL])}
     return [position[v] for v in values]
 
@@ -435,7 +497,8 @@ def _sorted(df: pd.DataFrame, keys, band_order) -> pd.DataFrame:
 
 
 def _usable_keys(frame: pd.DataFrame, by) -> tuple[list[str], list[str]]:
-    keys, skipped = [], []
+    keys: list[str] = []
+    skipped: list[str] = []
     for key in by:
         (keys if key in frame.columns else skipped).append(key)
     return keys, skipped
@@ -444,12 +507,15 @@ def _usable_keys(frame: pd.DataFrame, by) -> tuple[list[str], list[str]]:
 def _no_daf_notes(samples: xr.Dataset) -> list[str]:
     """A note per bridge, station and response whose samples have a static peak but no DAF:
     the static effect there is round-off (a support), so the event left the DAF NaN
-    (bridgevbi.recovery.dynamic_amplification) and the table has no row for it."""
-    notes = []
+    (bridgevbi.solve.recovery.dynamic_amplification) and the table has no row for it."""
+    notes: list[str] = []
     if "sample" not in samples.dims or "station" not in samples.dims:
         return notes
-    bridges = samples["bridge"].values.astype(str) if "bridge" in samples.variables else np.full(
-        samples.sizes["sample"], "all")
+    bridges = (
+        samples["bridge"].values.astype(str)
+        if "bridge" in samples.variables
+        else np.full(samples.sizes["sample"], "all")
+    )
     for response, (daf_name, static_name) in RESPONSES.items():
         if daf_name not in samples.variables or static_name not in samples.variables:
             continue
@@ -461,18 +527,25 @@ def _no_daf_notes(samples: xr.Dataset) -> list[str]:
                 on_bridge = np.isfinite(static[rows, j])
                 missing = on_bridge & ~np.isfinite(daf[rows, j])
                 if missing.any():
-                    notes.append(f"No {response.replace('_', ' ')} DAF at {b}, {x:g} m in {int(missing.sum())} "
-                                 f"of {int(on_bridge.sum())} samples: the static effect there is negligible "
-                                 "(a support), so the ratio would be round-off.")
+                    notes.append(
+                        f"No {response.replace('_', ' ')} DAF at {b}, {x:g} m in {int(missing.sum())} "
+                        f"of {int(on_bridge.sum())} samples: the static effect there is negligible "
+                        "(a support), so the ratio would be round-off."
+                    )
     return notes
 
 
-def daf_summary(samples: xr.Dataset,
-                by=("bridge", "station", "response", "traffic", "road_class", "speed_band", "event_type"),
-                speed_bands="auto", characteristic_quantile: float = 0.95, confidence: float = 0.95,
-                margins: bool = True, min_samples: int = 1,
-                heavy_event_quantile: float = HEAVY_EVENT_QUANTILE,
-                min_interval_samples: int = MIN_INTERVAL_SAMPLES) -> pd.DataFrame:
+def daf_summary(
+    samples: xr.Dataset,
+    by=("bridge", "station", "response", "traffic", "road_class", "speed_band", "event_type"),
+    speed_bands="auto",
+    characteristic_quantile: float = 0.95,
+    confidence: float = 0.95,
+    margins: bool = True,
+    min_samples: int = 1,
+    heavy_event_quantile: float = HEAVY_EVENT_QUANTILE,
+    min_interval_samples: int = MIN_INTERVAL_SAMPLES,
+) -> pd.DataFrame:
     r"""Statistics of the DAF by group, one row per group and response.
 
     Parameters
@@ -523,15 +596,20 @@ def daf_summary(samples: xr.Dataset,
     c = _fraction(confidence, "confidence")
     qh = float(heavy_event_quantile)
     if not 0.0 <= qh < 1.0:
-        raise ScenarioError("heavy_event_quantile", f"expected a number in [0, 1), got {heavy_event_quantile!r}")
+        raise ScenarioError(
+            "heavy_event_quantile", f"expected a number in [0, 1), got {heavy_event_quantile!r}"
+        )
     min_interval = max(2, int(min_interval_samples))
     frame = daf_frame(samples, speed_bands, heavy_event_quantile=qh)
     band_order = frame.attrs.get("speed_bands", [])
     keys, skipped = _usable_keys(frame, by)
     pooled = [k for k in keys if k not in STRUCTURAL_KEYS]
     fixed = [k for k in keys if k in STRUCTURAL_KEYS]
-    subsets = ([tuple(s) for r in range(len(pooled), -1, -1) for s in itertools.combinations(pooled, r)]
-               if margins else [tuple(pooled)])
+    subsets = (
+        [tuple(s) for r in range(len(pooled), -1, -1) for s in itertools.combinations(pooled, r)]
+        if margins
+        else [tuple(pooled)]
+    )
     # each response's physical unit is per row; a group mixing responses has none
     if "response" not in keys:
         raise ValueError("by: must contain 'response' (DAFs of different responses are different quantities)")
@@ -548,37 +626,65 @@ def daf_summary(samples: xr.Dataset,
             row.update(_group_stats(g, q, c, min_interval))
             rows.append(row)
     df = _sorted(pd.DataFrame(rows, columns=keys + SUMMARY_COLUMNS), keys, band_order)
-    lower_n, upper_n = order_statistic_min_samples(q, c)
-    df.attrs.update({
-        "skipped_keys": skipped, "characteristic_quantile": q, "confidence": c,
-        "heavy_event_quantile": qh, "min_interval_samples": min_interval, "pooled_keys": pooled,
-        "notes": [
-            "DAF = max|dynamic| / max|static| response at the station over one event [-]; station [m].",
-            f"characteristic = empirical {q:g} quantile of the group's DAFs; characteristic_normal = mean + "
-            f"{stats.norm.ppf(q):.3f} std (normal model), for comparison.",
-            f"mean_ci_low/high: {100 * c:g} % Student-t interval on the mean; characteristic_ci_low/high: "
-            f"{100 * c:g} % distribution-free order-statistic interval on the {q:g} quantile "
-            f"(as scipy.stats.quantile_test).",
-            f"No interval (blank) for a group of fewer than {min_interval} DAFs; the upper bound of the "
-            f"characteristic value needs n >= {upper_n} (below, the population quantile may lie beyond the "
-            f"sample maximum with probability > {(1 - c) / 2:g}).",
-            f"Heavy events: peak static response >= the {qh:g} quantile of the peak static responses of all "
-            f"samples of the bridge, station and response (the top {100 * (1 - qh):g} %); n_heavy, heavy_mean "
-            f"(their mean DAF) and its t-interval (blank for n_heavy < {min_interval}).",
-            "unit: of static_mean (mean max|static|), heavy_static_threshold, dynamic_increment_mean/_p95 and "
-            "heavy_dynamic_increment_mean (max|dynamic| - max|static|): mm for displacement, kN m for bending "
-            "moment.",
-            "p05/p50/p95: 5/50/95 % percentiles (linear interpolation); std with ddof = 1.",
-            f"'{ALL}' in a key column: pooled over that key.",
-        ] + _no_daf_notes(samples),
-    })
+    _lower_n, upper_n = order_statistic_min_samples(q, c)
+    df.attrs.update(
+        {
+            "skipped_keys": skipped,
+            "characteristic_quantile": q,
+            "confidence": c,
+            "heavy_event_quantile": qh,
+            "min_interval_samples": min_interval,
+            "pooled_keys": pooled,
+            "notes": [
+                "DAF = max|dynamic| / max|static| response at the station over one event [-]; station [m].",
+                f"characteristic = empirical {q:g} quantile of the group's DAFs; "
+                "characteristic_normal = mean + "
+                f"{stats.norm.ppf(q):.3f} std (normal model), for comparison.",
+                f"mean_ci_low/high: {100 * c:g} % Student-t interval on the mean; "
+                "characteristic_ci_low/high: "
+                f"{100 * c:g} % distribution-free order-statistic interval on the {q:g} quantile "
+                f"(as scipy.stats.quantile_test).",
+                f"No interval (blank) for a group of fewer than {min_interval} DAFs; the upper bound of the "
+                f"characteristic value needs n >= {upper_n} (below, the population quantile may lie "
+                "beyond the "
+                f"sample maximum with probability > {(1 - c) / 2:g}).",
+                f"Heavy events: peak static response >= the {qh:g} quantile of the peak static "
+                "responses of all "
+                f"samples of the bridge, station and response (the top {100 * (1 - qh):g} %); "
+                "n_heavy, heavy_mean "
+                f"(their mean DAF) and its t-interval (blank for n_heavy < {min_interval}).",
+                "unit: of static_mean (mean max|static|), heavy_static_threshold, "
+                "dynamic_increment_mean/_p95 and "
+                "heavy_dynamic_increment_mean (max|dynamic| - max|static|): mm for displacement, kN "
+                "m for bending "
+                "moment.",
+                "p05/p50/p95: 5/50/95 % percentiles (linear interpolation); std with ddof = 1.",
+                f"'{ALL}' in a key column: pooled over that key.",
+            ]
+            + _no_daf_notes(samples),
+        }
+    )
     return df
 
 
 #: Columns of :func:`headline_table`.
-HEADLINE_COLUMNS = ["n", "mean", "mean_ci_low", "mean_ci_high", "characteristic", "characteristic_ci_low",
-                    "characteristic_ci_high", "n_heavy", "heavy_mean", "heavy_mean_ci_low", "heavy_mean_ci_high",
-                    "unit", "static_mean", "dynamic_increment_mean", "heavy_dynamic_increment_mean"]
+HEADLINE_COLUMNS = [
+    "n",
+    "mean",
+    "mean_ci_low",
+    "mean_ci_high",
+    "characteristic",
+    "characteristic_ci_low",
+    "characteristic_ci_high",
+    "n_heavy",
+    "heavy_mean",
+    "heavy_mean_ci_low",
+    "heavy_mean_ci_high",
+    "unit",
+    "static_mean",
+    "dynamic_increment_mean",
+    "heavy_dynamic_increment_mean",
+]
 
 
 def headline_table(summary: pd.DataFrame) -> pd.DataFrame:
@@ -588,8 +694,9 @@ def headline_table(summary: pd.DataFrame) -> pd.DataFrame:
     Its ``attrs`` are those of ``summary`` (notes), so that :func:`write_table` prints
     the definitions under it.
     """
-    pooled = [k for k in summary.attrs.get("pooled_keys", [])
-              if k in summary.columns and k not in STRUCTURAL_KEYS]
+    pooled = [
+        k for k in summary.attrs.get("pooled_keys", []) if k in summary.columns and k not in STRUCTURAL_KEYS
+    ]
     top = summary
     for k in pooled:
         top = top[top[k].astype(str) == ALL]
@@ -626,15 +733,20 @@ def headline_markdown(summary: pd.DataFrame, significant: int = 4) -> pd.DataFra
     if "station" in out:
         out = out.rename(columns={"station": "station [m]"})
     out["n"] = top["n"]
-    out[f"mean DAF [{c:g} % CI]"] = [with_ci(*r) for r in zip(top["mean"], top["mean_ci_low"], top["mean_ci_high"],
-                                                             top["n"])]
+    out[f"mean DAF [{c:g} % CI]"] = [
+        with_ci(*r) for r in zip(top["mean"], top["mean_ci_low"], top["mean_ci_high"], top["n"])
+    ]
     out[f"characteristic DAF ({q:g} quantile) [{c:g} % CI]"] = [
-        with_ci(*r, upper_needs=upper_n) for r in zip(top["characteristic"], top["characteristic_ci_low"],
-                                                      top["characteristic_ci_high"], top["n"])]
+        with_ci(*r, upper_needs=upper_n)
+        for r in zip(
+            top["characteristic"], top["characteristic_ci_low"], top["characteristic_ci_high"], top["n"]
+        )
+    ]
     out["n heavy"] = top["n_heavy"]
     out[f"heavy-event mean DAF [{c:g} % CI]"] = [
-        with_ci(*r) for r in zip(top["heavy_mean"], top["heavy_mean_ci_low"], top["heavy_mean_ci_high"],
-                                 top["n_heavy"])]
+        with_ci(*r)
+        for r in zip(top["heavy_mean"], top["heavy_mean_ci_low"], top["heavy_mean_ci_high"], top["n_heavy"])
+    ]
     out["mean max|static|"] = top["static_mean"]
     out["mean dynamic increment"] = top["dynamic_increment_mean"]
     out["heavy-event mean dynamic increment"] = top["heavy_dynamic_increment_mean"]
@@ -661,8 +773,14 @@ def _fraction(value, key):
 
 # --------------------------------------------------------------------------- multiple presence
 
-def multiple_presence(samples: xr.Dataset, speed_bands="auto", by=("bridge", "station"),
-                      separate_types=("following", "side_by_side"), totals: bool = True) -> pd.DataFrame:
+
+def multiple_presence(
+    samples: xr.Dataset,
+    speed_bands="auto",
+    by=("bridge", "station"),
+    separate_types=("following", "side_by_side"),
+    totals: bool = True,
+) -> pd.DataFrame:
     r"""Mean DAF of single- against multiple-vehicle events by speed (002, Table 2).
 
     A sample is a single-vehicle event when ``event_type == "single"`` (without
@@ -710,7 +828,7 @@ def multiple_presence(samples: xr.Dataset, speed_bands="auto", by=("bridge", "st
         single = (frame["event_type"] == "single").to_numpy()
         kind = frame["event_type"].astype(str).to_numpy()
     elif "n_vehicles" in frame:
-        single = (frame["n_vehicles"].to_numpy() == 1)
+        single = frame["n_vehicles"].to_numpy() == 1
         kind = np.where(single, "single", "multiple")
     else:
         raise ValueError("multiple_presence: the samples have neither event_type nor n_vehicles")
@@ -756,13 +874,17 @@ def multiple_presence(samples: xr.Dataset, speed_bands="auto", by=("bridge", "st
     if not df.empty:
         df["_c"] = df["comparison"].map(order)
         df = _sorted(df, keys + ["_c", "speed_band"], band_order).drop(columns="_c")
-    empty_note = (["No group has both single-vehicle and multiple-vehicle events, so the table is empty."]
-                  if df.empty else [])
+    empty_note = (
+        ["No group has both single-vehicle and multiple-vehicle events, so the table is empty."]
+        if df.empty
+        else []
+    )
     df.attrs["notes"] = empty_note + [
         "Mean DAF of single-vehicle events beside that of multiple-vehicle events ('multiple': all event "
         "types but single; otherwise that event type only), as in Table 2 of the multiple-presence study "
         "(shared/seeds/002).",
-        "reduction_*_pct = 100 (DAF_single - DAF_multi) / DAF_single [%] of the mean DAFs; speed_band [km/h]; "
+        "reduction_*_pct = 100 (DAF_single - DAF_multi) / DAF_single [%] of the mean DAFs; "
+        "speed_band [km/h]; "
         "station [m].",
     ]
     return df
@@ -770,11 +892,19 @@ def multiple_presence(samples: xr.Dataset, speed_bands="auto", by=("bridge", "st
 
 # --------------------------------------------------------------------------- codes
 
-def code_comparison(samples: xr.Dataset, fundamental_frequencies: dict, n_axles: int = 3,
-                    roughness: str = "good", characteristic_quantile: float = 0.95,
-                    stations="all", provisions=None, confidence: float = 0.95,
-                    heavy_event_quantile: float = HEAVY_EVENT_QUANTILE,
-                    min_interval_samples: int = MIN_INTERVAL_SAMPLES) -> pd.DataFrame:
+
+def code_comparison(
+    samples: xr.Dataset,
+    fundamental_frequencies: dict,
+    n_axles: int = 3,
+    roughness: str = "good",
+    characteristic_quantile: float = 0.95,
+    stations="all",
+    provisions=None,
+    confidence: float = 0.95,
+    heavy_event_quantile: float = HEAVY_EVENT_QUANTILE,
+    min_interval_samples: int = MIN_INTERVAL_SAMPLES,
+) -> pd.DataFrame:
     """The simulated characteristic DAF of each bridge, station and response beside the codes.
 
     Parameters
@@ -816,26 +946,38 @@ def code_comparison(samples: xr.Dataset, fundamental_frequencies: dict, n_axles:
     ValueError
         A bridge of the samples has no fundamental frequency.
     """
-    summary = daf_summary(samples, by=("bridge", "station", "response"), margins=False,
-                          characteristic_quantile=characteristic_quantile, confidence=confidence,
-                          heavy_event_quantile=heavy_event_quantile, min_interval_samples=min_interval_samples)
+    summary = daf_summary(
+        samples,
+        by=("bridge", "station", "response"),
+        margins=False,
+        characteristic_quantile=characteristic_quantile,
+        confidence=confidence,
+        heavy_event_quantile=heavy_event_quantile,
+        min_interval_samples=min_interval_samples,
+    )
     has_bridge = "bridge" in summary
     if not has_bridge:
         if len(fundamental_frequencies) != 1:
-            raise ValueError("fundamental_frequencies: the samples have no 'bridge' variable, so expected "
-                             f"exactly one frequency, got {len(fundamental_frequencies)}")
+            raise ValueError(
+                "fundamental_frequencies: the samples have no 'bridge' variable, so expected "
+                f"exactly one frequency, got {len(fundamental_frequencies)}"
+            )
         summary.insert(0, "bridge", next(iter(fundamental_frequencies)))
     missing = sorted(set(summary["bridge"]) - set(fundamental_frequencies))
     if missing:
         raise ValueError(f"fundamental_frequencies: no frequency [Hz] for bridge(s) {missing}")
     if isinstance(stations, str) and stations == "governing":
         gov = governing_stations(samples)
-        keep = [math.isclose(st, gov.get((b if has_bridge else "", r), math.nan), abs_tol=1e-9)
-                for b, st, r in zip(summary["bridge"], summary["station"], summary["response"])]
+        keep = [
+            math.isclose(st, gov.get((b if has_bridge else "", r), math.nan), abs_tol=1e-9)
+            for b, st, r in zip(summary["bridge"], summary["station"], summary["response"])
+        ]
         summary = summary[keep]
     elif isinstance(stations, dict):
-        keep = [any(math.isclose(st, float(w), abs_tol=1e-9) for w in np.atleast_1d(stations.get(b, [])))
-                for b, st in zip(summary["bridge"], summary["station"])]
+        keep = [
+            any(math.isclose(st, float(w), abs_tol=1e-9) for w in np.atleast_1d(stations.get(b, [])))
+            for b, st in zip(summary["bridge"], summary["station"])
+        ]
         summary = summary[keep]
     elif not (isinstance(stations, str) and stations == "all"):
         raise ValueError(f"stations: expected 'governing', 'all' or a dict, got {stations!r}")
@@ -843,19 +985,47 @@ def code_comparison(samples: xr.Dataset, fundamental_frequencies: dict, n_axles:
     rows = []
     for rec in summary.itertuples(index=False):
         f = float(fundamental_frequencies[rec.bridge])
-        for code_row in code_comparison_rows(f, rec.characteristic, n_axles=n_axles, roughness=roughness,
-                                             provisions=provisions):
-            rows.append({"bridge": rec.bridge, "station": rec.station, "response": rec.response,
-                         "fundamental_frequency_hz": f, "n": rec.n,
-                         **{k: code_row[k] for k in ("code", "formula", "source", "inputs", "code_daf",
-                                                     "simulated_daf")},
-                         "simulated_ci_low": rec.characteristic_ci_low,
-                         "simulated_ci_high": rec.characteristic_ci_high,
-                         "ratio": code_row["ratio"], "n_heavy": rec.n_heavy, "heavy_mean_daf": rec.heavy_mean,
-                         "heavy_ratio": rec.heavy_mean / code_row["code_daf"]})
-    cols = ["bridge", "station", "response", "fundamental_frequency_hz", "n", "code", "formula", "source",
-            "inputs", "code_daf", "simulated_daf", "simulated_ci_low", "simulated_ci_high", "ratio",
-            "n_heavy", "heavy_mean_daf", "heavy_ratio"]
+        for code_row in code_comparison_rows(
+            f, rec.characteristic, n_axles=n_axles, roughness=roughness, provisions=provisions
+        ):
+            rows.append(
+                {
+                    "bridge": rec.bridge,
+                    "station": rec.station,
+                    "response": rec.response,
+                    "fundamental_frequency_hz": f,
+                    "n": rec.n,
+                    **{
+                        k: code_row[k]
+                        for k in ("code", "formula", "source", "inputs", "code_daf", "simulated_daf")
+                    },
+                    "simulated_ci_low": rec.characteristic_ci_low,
+                    "simulated_ci_high": rec.characteristic_ci_high,
+                    "ratio": code_row["ratio"],
+                    "n_heavy": rec.n_heavy,
+                    "heavy_mean_daf": rec.heavy_mean,
+                    "heavy_ratio": rec.heavy_mean / code_row["code_daf"],
+                }
+            )
+    cols = [
+        "bridge",
+        "station",
+        "response",
+        "fundamental_frequency_hz",
+        "n",
+        "code",
+        "formula",
+        "source",
+        "inputs",
+        "code_daf",
+        "simulated_daf",
+        "simulated_ci_low",
+        "simulated_ci_high",
+        "ratio",
+        "n_heavy",
+        "heavy_mean_daf",
+        "heavy_ratio",
+    ]
     df = pd.DataFrame(rows, columns=cols)
     if not has_bridge:
         df = df.drop(columns="bridge")
@@ -865,8 +1035,10 @@ def code_comparison(samples: xr.Dataset, fundamental_frequencies: dict, n_axles:
         f"simulated_daf: empirical {q:g} quantile of the study's DAFs at the station [m] over all samples of "
         f"the bridge; simulated_ci_low/high: its order-statistic interval "
         f"({summary.attrs['notes'][3]})",
-        f"heavy_mean_daf: mean DAF of the heavy events (peak static response >= the {qh:g} quantile of all the "
-        f"bridge's samples at the station: the loads codes calibrate on); heavy_ratio = heavy_mean_daf / code_daf.",
+        f"heavy_mean_daf: mean DAF of the heavy events (peak static response >= the {qh:g} quantile "
+        "of all the "
+        f"bridge's samples at the station: the loads codes calibrate on); heavy_ratio = "
+        "heavy_mean_daf / code_daf.",
         "code_daf: the code's dynamic factor 1 + allowance [-] (bridgevbi.study.codes); ratio = simulated / "
         "code, < 1 where the code's allowance covers the simulated value.",
         "The codes apply their factors to their own design load models and calibrations; read the "
@@ -876,6 +1048,7 @@ def code_comparison(samples: xr.Dataset, fundamental_frequencies: dict, n_axles:
 
 
 # --------------------------------------------------------------------------- convergence
+
 
 def running_statistics(daf_values, confidence: float = 0.95, shuffle_seed: int | None = None) -> pd.DataFrame:
     r"""Running mean of the DAF and its confidence interval against the number of samples.
@@ -910,7 +1083,9 @@ def running_statistics(daf_values, confidence: float = 0.95, shuffle_seed: int |
         x = np.random.default_rng(shuffle_seed).permutation(x)
     n = np.arange(1, x.size + 1, dtype=float)
     if x.size == 0:
-        return pd.DataFrame(columns=["n", "mean", "std", "ci_low", "ci_high", "half_width", "relative_half_width"])
+        return pd.DataFrame(
+            columns=["n", "mean", "std", "ci_low", "ci_high", "half_width", "relative_half_width"]
+        )
     d = x - x[0]
     s1, s2 = np.cumsum(d), np.cumsum(d * d)
     mean = x[0] + s1 / n
@@ -920,11 +1095,21 @@ def running_statistics(daf_values, confidence: float = 0.95, shuffle_seed: int |
         t = np.where(n > 1, stats.t.ppf(0.5 * (1.0 + c), np.maximum(n - 1, 1)), np.nan)
         half = t * std / np.sqrt(n)
         rel = half / mean
-    return pd.DataFrame({"n": n.astype(int), "mean": mean, "std": std, "ci_low": mean - half,
-                         "ci_high": mean + half, "half_width": half, "relative_half_width": rel})
+    return pd.DataFrame(
+        {
+            "n": n.astype(int),
+            "mean": mean,
+            "std": std,
+            "ci_low": mean - half,
+            "ci_high": mean + half,
+            "half_width": half,
+            "relative_half_width": rel,
+        }
+    )
 
 
 # --------------------------------------------------------------------------- writing
+
 
 def format_number(value, significant: int = 4) -> str:
     """Text of one table cell: integers as they are, floats to ``significant`` digits.
@@ -947,7 +1132,9 @@ def format_number(value, significant: int = 4) -> str:
         if v == 0.0:
             return "0"
         if 1e-3 <= abs(v) < 1e6:
-            return np.format_float_positional(v, precision=significant, unique=False, fractional=False, trim="-")
+            return np.format_float_positional(
+                v, precision=significant, unique=False, fractional=False, trim="-"
+            )
         return f"{v:.{significant - 1}e}"
     if isinstance(value, float) and math.isnan(value):
         return ""
@@ -961,20 +1148,31 @@ def _cells(df: pd.DataFrame, significant: int) -> list[list[str]]:
 def markdown_table(df: pd.DataFrame, significant: int = 4) -> str:
     """A GitHub-flavoured Markdown table of ``df`` (numbers right-aligned, text left),
     without the optional ``tabulate`` dependency of :meth:`pandas.DataFrame.to_markdown`."""
+
     def esc(text):
         return str(text).replace("\\", "\\\\").replace("|", "\\|").replace("\n", " ")
 
     header = [esc(c) for c in df.columns]
     body = [[esc(c) for c in row] for row in _cells(df, significant)]
-    numeric = [pd.api.types.is_numeric_dtype(df[c]) and not pd.api.types.is_bool_dtype(df[c]) for c in df.columns]
+    numeric = [
+        pd.api.types.is_numeric_dtype(df[c]) and not pd.api.types.is_bool_dtype(df[c]) for c in df.columns
+    ]
     widths = [max([len(h), 3] + [len(r[j]) for r in body]) for j, h in enumerate(header)]
 
     def line(cells):
-        return "| " + " | ".join(c.rjust(w) if num else c.ljust(w)
-                                 for c, w, num in zip(cells, widths, numeric)) + " |"
+        return (
+            "| "
+            + " | ".join(c.rjust(w) if num else c.ljust(w) for c, w, num in zip(cells, widths, numeric))
+            + " |"
+        )
 
-    rule = "| " + " | ".join(("-" * (w - 1) + ":") if num else (":" + "-" * (w - 1))
-                             for w, num in zip(widths, numeric)) + " |"
+    rule = (
+        "| "
+        + " | ".join(
+            ("-" * (w - 1) + ":") if num else (":" + "-" * (w - 1)) for w, num in zip(widths, numeric)
+        )
+        + " |"
+    )
     return "\n".join([line(header), rule] + [line(r) for r in body]) + "\n"
 
 
@@ -982,9 +1180,15 @@ def _write_text_atomic(path: Path, text: str) -> Path:
     return write_text_atomic(path, text)
 
 
-def write_table(df: pd.DataFrame, path_without_suffix, significant: int = 4, csv_significant: int = 6,
-                title: str | None = None, markdown: pd.DataFrame | None = None,
-                metadata: dict | None = None) -> tuple[Path, Path]:
+def write_table(
+    df: pd.DataFrame,
+    path_without_suffix,
+    significant: int = 4,
+    csv_significant: int = 6,
+    title: str | None = None,
+    markdown: pd.DataFrame | None = None,
+    metadata: dict | None = None,
+) -> tuple[Path, Path]:
     """Write ``df`` as ``<path>.csv`` and ``<path>.md``, each atomically.
 
     Parameters
@@ -1007,7 +1211,8 @@ def write_table(df: pd.DataFrame, path_without_suffix, significant: int = 4, csv
         long table whose full breakdown is in the CSV); its ``attrs["notes"]`` are used.
     metadata : dict, optional
         ``{name: value}`` printed as a "Provenance" list under the Markdown table and its
-        notes (e.g. the samples file, the settings, the package version).  The CSV holds only the header and the rows, so that
+        notes (e.g. the samples file, the settings, the package version).  The CSV holds only the
+        header and the rows, so that
         a plain :func:`pandas.read_csv` reads it.
 
     Returns
@@ -1019,7 +1224,9 @@ def write_table(df: pd.DataFrame, path_without_suffix, significant: int = 4, csv
     if base.suffix.lower() in (".csv", ".md"):
         base = base.with_suffix("")
     csv_path, md_path = base.with_name(base.name + ".csv"), base.with_name(base.name + ".md")
-    text = pd.DataFrame(_cells(df, csv_significant), columns=df.columns).to_csv(index=False, lineterminator="\n")
+    text = pd.DataFrame(_cells(df, csv_significant), columns=df.columns).to_csv(
+        index=False, lineterminator="\n"
+    )
     _write_text_atomic(csv_path, text)
     shown = df if markdown is None else markdown
     md = (f"# {title}\n\n" if title else "") + markdown_table(shown, significant)
@@ -1027,7 +1234,8 @@ def write_table(df: pd.DataFrame, path_without_suffix, significant: int = 4, csv
     if notes:
         md += "\n" + "\n".join(f"- {n}" for n in notes) + "\n"
     if metadata:
-        md += "\nProvenance:\n\n" + "".join(f"- {k}: {format_number(v, significant)}\n"
-                                            for k, v in metadata.items())
+        md += "\nProvenance:\n\n" + "".join(
+            f"- {k}: {format_number(v, significant)}\n" for k, v in metadata.items()
+        )
     _write_text_atomic(md_path, md)
     return csv_path, md_path

@@ -16,33 +16,32 @@
 * :mod:`~bridgevbi.traffic.plots`: a TVDUM Fig. 8-style sample plot and space–time diagrams.
 """
 
-import importlib
+from bridgevbi._lazy import lazy_exports
 
-#: Where each public name lives; the submodules load on first use, so that importing one
-#: of them (say :mod:`~bridgevbi.traffic.table` in an events job) does not pay for numba
-#: (automaton, smoothing) or matplotlib (plots).
-_EXPORTS = {
-    "AutomatonResult": "automaton", "automaton_config": "automaton",
-    "automaton_trajectories": "automaton", "fundamental_diagram": "automaton",
-    "simulate_automaton": "automaton",
-    "cut_events": "events", "event_statistics": "events", "events_to_scenarios": "events",
-    "plot_space_time": "plots", "plot_traffic_sample": "plots",
-    "fit_empty_loaded": "sampler", "sample_traffic": "sampler",
-    "smooth_lane": "smoothing", "smooth_trajectory": "smoothing",
-    "make_table": "table", "read_table": "table", "validate_table": "table",
-    "write_table": "table",
-    "table_to_vehicles": "vehicles", "trajectories_to_vehicles": "vehicles",
-    "read_wim_csv": "wim",
-}
-
-__all__ = sorted(_EXPORTS)
-
-
-def __getattr__(name: str):
-    if name in _EXPORTS:
-        return getattr(importlib.import_module(f"bridgevbi.traffic.{_EXPORTS[name]}"), name)
-    raise AttributeError(f"module 'bridgevbi.traffic' has no attribute {name!r}")
-
-
-def __dir__() -> list[str]:
-    return __all__
+# automaton and smoothing load numba, plots load matplotlib: only when one of their names is used
+__getattr__, __dir__, __all__ = lazy_exports(
+    __name__,
+    {
+        "AutomatonResult": ".automaton",
+        "automaton_config": ".automaton",
+        "automaton_trajectories": ".automaton",
+        "cut_events": ".events",
+        "event_statistics": ".events",
+        "events_to_scenarios": ".events",
+        "fit_empty_loaded": ".sampler",
+        "fundamental_diagram": ".automaton",
+        "make_table": ".table",
+        "plot_space_time": ".plots",
+        "plot_traffic_sample": ".plots",
+        "read_table": ".table",
+        "read_wim_csv": ".wim",
+        "sample_traffic": ".sampler",
+        "simulate_automaton": ".automaton",
+        "smooth_lane": ".smoothing",
+        "smooth_trajectory": ".smoothing",
+        "table_to_vehicles": ".vehicles",
+        "trajectories_to_vehicles": ".vehicles",
+        "validate_table": ".table",
+        "write_table": ".table",
+    },
+)

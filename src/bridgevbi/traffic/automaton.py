@@ -97,6 +97,7 @@ import copy
 import json
 import math
 from dataclasses import dataclass, field
+from typing import TypedDict, cast
 
 import numba
 import numpy as np
@@ -105,7 +106,17 @@ import pandas as pd
 from bridgevbi.config.schema import load_schema, validate_against_schema
 from bridgevbi.errors import ScenarioError
 
-_JIT = dict(cache=True, nogil=True, fastmath=False)
+
+class _JitOptions(TypedDict):
+    """The options of every kernel's ``numba.njit`` (typed, so that mypy checks them
+    against numba's signature of ``njit``)."""
+
+    cache: bool
+    nogil: bool
+    fastmath: bool
+
+
+_JIT: _JitOptions = {"cache": True, "nogil": True, "fastmath": False}
 
 #: Steps whose uniforms are drawn at once (memory (block, kinds, vehicles) doubles).
 _BLOCK = 4096
@@ -162,14 +173,33 @@ def _paint(occ, lane, front, length, n_cells, value, stats):
         if c < 0:
             c += n_cells
         if value >= 0 and occ[lane, c] >= 0:
-            stats[0] += 1          # a collision: must never happen (tests check 0)
+            stats[0] += 1  # a collision: must never happen (tests check 0)
         occ[lane, c] = value
         c -= 1
 
 
 @numba.njit(**_JIT)
-def _advance(cell, lane, vel, ncell, vmax, unwr, occ, vmax_road, p_brake, p_change, uni,
-             rec_unwr, rec_lane, rec_vel, record, stats, lane_changes, target, claim):
+def _advance(
+    cell,
+    lane,
+    vel,
+    ncell,
+    vmax,
+    unwr,
+    occ,
+    vmax_road,
+    p_brake,
+    p_change,
+    uni,
+    rec_unwr,
+    rec_lane,
+    rec_vel,
+    record,
+    stats,
+    lane_changes,
+    target,
+    claim,
+):
     """Advance ``uni.shape[0]`` steps in place.
 
     stats[0]: cell writes onto occupied cells (collisions), stats[1]: sum of all speeds
@@ -177,7 +207,7 @@ def _advance(cell, lane, vel, ncell, vmax, unwr, occ, vmax_road, p_brake, p_chan
     """
     n = cell.size
     n_lanes, n_cells = occ.shape
-    cap_ahead = vmax_road + 2          # enough to decide g < v+1 and g_o > v+1
+    cap_ahead = vmax_road + 2  # enough to decide g < v+1 and g_o > v+1
     newv = np.empty(n, np.int64)
     clash = np.zeros(n, np.bool_)
     for s in range(uni.shape[0]):
@@ -336,9 +366,16 @@ class RingState:
         if n and (self.cells.min() < 1 or self.vmax.min() < 1 or self.speed.min() < 0):
             raise ScenarioError("ring", "cells and vmax must be >= 1 and speeds >= 0")
 
-    def copy(self) -> "RingState":
-        return RingState(self.cell.copy(), self.lane.copy(), self.speed.copy(),
-                         self.cells.copy(), self.vmax.copy(), self.n_cells, self.n_lanes)
+    def copy(self) -> RingState:
+        return RingState(
+            self.cell.copy(),
+            self.lane.copy(),
+            self.speed.copy(),
+            self.cells.copy(),
+            self.vmax.copy(),
+            self.n_cells,
+            self.n_lanes,
+        )
 
     def occupancy(self) -> np.ndarray:
         """Grid (n_lanes, n_cells) of the vehicle index in each cell, -1 where empty.
@@ -395,9 +432,15 @@ class RingRun:
     extra: dict = field(default_factory=dict)
 
 
-def run_ring(state: RingState, steps: int, braking_probability: float,
-             lane_change_probability: float, rng: np.random.Generator, record: bool = True,
-             vmax_road: int | None = None) -> RingRun:
+def run_ring(
+    state: RingState,
+    steps: int,
+    braking_probability: float,
+    lane_change_probability: float,
+    rng: np.random.Generator,
+    record: bool = True,
+    vmax_road: int | None = None,
+) -> RingRun:
     """Advance a ring by ``steps`` automaton steps (the input state is not changed).
 
     Parameters
@@ -446,17 +489,45 @@ def run_ring(state: RingState, steps: int, braking_probability: float,
         m = min(_BLOCK, steps - done)
         uni = rng.random((m, kinds, n))
         if record:
-            ru, rl, rv = rec_u[done + 1:done + 1 + m], rec_l[done + 1:done + 1 + m], \
-                rec_v[done + 1:done + 1 + m]
+            ru, rl, rv = (
+                rec_u[done + 1 : done + 1 + m],
+                rec_l[done + 1 : done + 1 + m],
+                rec_v[done + 1 : done + 1 + m],
+            )
         else:
             ru = rl = rv = dummy
-        _advance(st.cell, st.lane, st.speed, st.cells, st.vmax, unwr, occ, int(vmax_road),
-                 float(braking_probability), float(lane_change_probability), uni, ru, rl, rv,
-                 bool(record), stats, lane_changes, target, claim)
+        _advance(
+            st.cell,
+            st.lane,
+            st.speed,
+            st.cells,
+            st.vmax,
+            unwr,
+            occ,
+            int(vmax_road),
+            float(braking_probability),
+            float(lane_change_probability),
+            uni,
+            ru,
+            rl,
+            rv,
+            bool(record),
+            stats,
+            lane_changes,
+            target,
+            claim,
+        )
         done += m
-    return RingRun(rec_u if record else None, rec_l if record else None,
-                   rec_v if record else None, st, int(stats[1]), steps, lane_changes,
-                   int(stats[0]))
+    return RingRun(
+        rec_u if record else None,
+        rec_l if record else None,
+        rec_v if record else None,
+        st,
+        int(stats[1]),
+        steps,
+        lane_changes,
+        int(stats[0]),
+    )
 
 
 def random_ring(n_cells: int, n_lanes: int, cells, vmax, rng: np.random.Generator) -> RingState:
@@ -487,8 +558,10 @@ def random_ring(n_cells: int, n_lanes: int, cells, vmax, rng: np.random.Generato
             continue
         free = n_cells - int(lc.sum())
         if free < 0:
-            raise ScenarioError("density", f"{v} vehicles taking {int(lc.sum())} cells do not fit "
-                                           f"in a lane of {n_cells} cells")
+            raise ScenarioError(
+                "density",
+                f"{v} vehicles taking {int(lc.sum())} cells do not fit in a lane of {n_cells} cells",
+            )
         slots = np.sort(rng.choice(free + v, size=v, replace=False))
         rear = slots + np.concatenate([[0], np.cumsum(lc[:-1] - 1)])
         front = (rear + lc - 1 + rng.integers(n_cells)) % n_cells
@@ -496,9 +569,19 @@ def random_ring(n_cells: int, n_lanes: int, cells, vmax, rng: np.random.Generato
         out_lane.append(np.full(v, lane_index))
         out_cells.append(lc)
         out_vmax.append(lv)
-    cat = (lambda parts: np.concatenate(parts) if parts else np.zeros(0, dtype=np.int64))
-    return RingState(cat(out_cell), cat(out_lane), np.zeros(sum(map(len, out_cell)), np.int64),
-                     cat(out_cells), cat(out_vmax), int(n_cells), int(n_lanes))
+
+    def cat(parts):
+        return np.concatenate(parts) if parts else np.zeros(0, dtype=np.int64)
+
+    return RingState(
+        cat(out_cell),
+        cat(out_lane),
+        np.zeros(sum(map(len, out_cell)), np.int64),
+        cat(out_cells),
+        cat(out_vmax),
+        int(n_cells),
+        int(n_lanes),
+    )
 
 
 # ---------------------------------------------------------------------------------------
@@ -525,14 +608,16 @@ def automaton_config(config: dict | None = None) -> dict:
         if key not in cfg and "default" in spec:
             cfg[key] = copy.deepcopy(spec["default"])
     if "vehicles_per_lane" in config and "density" in config:
-        raise ScenarioError("automaton.vehicles_per_lane", "give either density or vehicles_per_lane, not both")
+        raise ScenarioError(
+            "automaton.vehicles_per_lane", "give either density or vehicles_per_lane, not both"
+        )
     shares = np.array([c["share"] for c in cfg["classes"].values()], dtype=float)
     if shares.sum() <= 0:
         raise ScenarioError("automaton.classes", "expected at least one class with share > 0")
-    n_cells = int(round(cfg["road_length"] / cfg["cell_length"]))
+    n_cells = round(cfg["road_length"] / cfg["cell_length"])
     if n_cells < 2:
         raise ScenarioError("automaton.road_length", "expected at least two cells of cell_length [m]")
-    for name, c in cfg["classes"].items():
+    for _name, c in cfg["classes"].items():
         c.setdefault("cells", max(1, math.ceil(c["length"] / cfg["cell_length"] - 1e-9)))
     return cfg
 
@@ -592,7 +677,7 @@ def simulate_automaton(config: dict | None = None) -> AutomatonResult:
     """
     cfg = automaton_config(config)
     dx, dt = float(cfg["cell_length"]), float(cfg["time_step"])
-    n_cells = int(round(cfg["road_length"] / dx))
+    n_cells = round(cfg["road_length"] / dx)
     n_lanes = int(cfg["lanes"])
     names = list(cfg["classes"])
     shares = [cfg["classes"][k]["share"] for k in names]
@@ -601,29 +686,46 @@ def simulate_automaton(config: dict | None = None) -> AutomatonResult:
     if "vehicles_per_lane" in cfg:
         per_lane = int(cfg["vehicles_per_lane"])
     else:
-        per_lane = int(round(cfg["density"] * n_cells * dx / 1000.0))
+        per_lane = round(cfg["density"] * n_cells * dx / 1000.0)
         if per_lane < 1:
-            raise ScenarioError("automaton.density", f"{cfg['density']} veh/km/lane gives no vehicle "
-                                                     f"on a ring of {n_cells * dx} m")
+            raise ScenarioError(
+                "automaton.density",
+                f"{cfg['density']} veh/km/lane gives no vehicle on a ring of {n_cells * dx} m",
+            )
     children = np.random.SeedSequence(cfg["seed"]).spawn(2)
     frames, lane_changes, flows, collisions = [], {}, {}, 0
     next_id = 0
     vmax_road = int(k_vmax.max())
     for direction in cfg["directions"]:
         rng = np.random.default_rng(children[0 if direction == 1 else 1])
-        klass = np.repeat(np.arange(len(names)), class_counts(shares, per_lane * n_lanes))
+        klass: np.ndarray = np.repeat(np.arange(len(names)), class_counts(shares, per_lane * n_lanes))
         rng.shuffle(klass)
         klass = klass.reshape(n_lanes, per_lane)
         if (k_cells[klass].sum(axis=1) > n_cells).any():
-            raise ScenarioError("automaton.density",
-                                f"{per_lane} vehicles per lane do not fit in {n_cells} cells of "
-                                f"{dx} m; lower the density")
+            raise ScenarioError(
+                "automaton.density",
+                f"{per_lane} vehicles per lane do not fit in {n_cells} cells of {dx} m; lower the density",
+            )
         state = random_ring(n_cells, n_lanes, k_cells[klass], k_vmax[klass], rng)
         vclass = klass.ravel()
-        warm = run_ring(state, cfg["warmup_steps"], cfg["braking_probability"],
-                        cfg["lane_change_probability"], rng, record=False, vmax_road=vmax_road)
-        run = run_ring(warm.state, cfg["steps"], cfg["braking_probability"],
-                       cfg["lane_change_probability"], rng, record=True, vmax_road=vmax_road)
+        warm = run_ring(
+            state,
+            cfg["warmup_steps"],
+            cfg["braking_probability"],
+            cfg["lane_change_probability"],
+            rng,
+            record=False,
+            vmax_road=vmax_road,
+        )
+        run = run_ring(
+            warm.state,
+            cfg["steps"],
+            cfg["braking_probability"],
+            cfg["lane_change_probability"],
+            rng,
+            record=True,
+            vmax_road=vmax_road,
+        )
         collisions += warm.collisions + run.collisions
         lane_changes[direction] = run.lane_changes
         flows[direction] = run.speed_sum / (n_cells * n_lanes * run.steps)
@@ -631,27 +733,39 @@ def simulate_automaton(config: dict | None = None) -> AutomatonResult:
         next_id += state.cell.size
     df = pd.concat(frames, ignore_index=True)
     df["class"] = pd.Categorical.from_codes(df.pop("_class").to_numpy(), categories=names)
-    df.attrs.update(road_length=n_cells * dx, cell_length=dx, time_step=dt, lanes=n_lanes,
-                    class_cells={k: int(c) for k, c in zip(names, k_cells)},
-                    class_length={k: float(cfg["classes"][k]["length"]) for k in names},
-                    config=json.dumps(cfg), source="automaton")
+    df.attrs.update(
+        road_length=n_cells * dx,
+        cell_length=dx,
+        time_step=dt,
+        lanes=n_lanes,
+        class_cells={k: int(c) for k, c in zip(names, k_cells)},
+        class_length={k: float(cfg["classes"][k]["length"]) for k in names},
+        config=json.dumps(cfg),
+        source="automaton",
+    )
     return AutomatonResult(df, lane_changes, flows, collisions, cfg)
 
 
 def _frame(run: RingRun, direction: int, id0: int, vclass, names, dx, dt) -> pd.DataFrame:
-    n_t, n = run.unwrapped.shape
+    # the run was recorded (record=True), so its histories are arrays
+    unwrapped = cast(np.ndarray, run.unwrapped)
+    lane = cast(np.ndarray, run.lane)
+    speed = cast(np.ndarray, run.speed)
+    n_t, n = unwrapped.shape
     # vehicle-major order: each vehicle's history is contiguous
-    unwr = run.unwrapped.T.ravel()
-    return pd.DataFrame({
-        "time_s": np.tile(np.arange(n_t, dtype=np.float64) * dt, n),
-        "vehicle_id": np.repeat(np.arange(id0, id0 + n, dtype=np.int64), n_t),
-        "direction": np.full(n_t * n, direction, dtype=np.int8),
-        "lane": run.lane.T.ravel().astype(np.int16),
-        "position_m": (unwr + 1).astype(np.float64) * dx,
-        "cell": (unwr % run.state.n_cells).astype(np.int32),
-        "speed_mps": run.speed.T.ravel().astype(np.float64) * (dx / dt),
-        "_class": np.repeat(np.asarray(vclass, dtype=np.int16), n_t),
-    })
+    unwr = unwrapped.T.ravel()
+    return pd.DataFrame(
+        {
+            "time_s": np.tile(np.arange(n_t, dtype=np.float64) * dt, n),
+            "vehicle_id": np.repeat(np.arange(id0, id0 + n, dtype=np.int64), n_t),
+            "direction": np.full(n_t * n, direction, dtype=np.int8),
+            "lane": lane.T.ravel().astype(np.int16),
+            "position_m": (unwr + 1).astype(np.float64) * dx,
+            "cell": (unwr % run.state.n_cells).astype(np.int32),
+            "speed_mps": speed.T.ravel().astype(np.float64) * (dx / dt),
+            "_class": np.repeat(np.asarray(vclass, dtype=np.int16), n_t),
+        }
+    )
 
 
 def automaton_trajectories(config: dict | None = None) -> pd.DataFrame:
@@ -664,9 +778,17 @@ def automaton_trajectories(config: dict | None = None) -> pd.DataFrame:
 # ---------------------------------------------------------------------------------------
 
 
-def fundamental_diagram(vmax: int, p: float, densities, length_cells: int, steps: int,
-                        warmup: int, seed: int, lanes: int = 1,
-                        lane_change_probability: float = 1.0) -> np.ndarray:
+def fundamental_diagram(
+    vmax: int,
+    p: float,
+    densities,
+    length_cells: int,
+    steps: int,
+    warmup: int,
+    seed: int,
+    lanes: int = 1,
+    lane_change_probability: float = 1.0,
+) -> np.ndarray:
     """Flow of single-cell vehicles on a ring against density.
 
     Parameters
@@ -700,7 +822,7 @@ def fundamental_diagram(vmax: int, p: float, densities, length_cells: int, steps
     flow = np.empty(densities.size)
     for k, (rho, child) in enumerate(zip(densities, children)):
         rng = np.random.default_rng(child)
-        n = int(round(rho * length_cells))
+        n = round(rho * length_cells)
         per_lane = [np.ones(n, dtype=np.int64)] * lanes
         state = random_ring(length_cells, lanes, per_lane, [np.full(n, vmax)] * lanes, rng)
         warm = run_ring(state, warmup, p, lane_change_probability, rng, record=False)

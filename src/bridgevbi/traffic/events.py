@@ -24,7 +24,8 @@ enters.  Vehicles of other events are not included.
   deck.
 
 **Event type**: ``platoon`` for the fixed-size platoons of ``cut_events(method="platoon")``
-(the pair counts are still given); otherwise ``single`` (one vehicle); the pair relation when all pairs on the deck
+(the pair counts are still given); otherwise ``single`` (one vehicle); the pair relation when all
+pairs on the deck
 together have the same one (e.g. three vehicles following each other in one lane:
 ``following``); otherwise ``multiple``.  The summary also gives the number of pairs of each
 relation (``n_following`` …) and ``governing_relation``, the first present in the order
@@ -41,6 +42,7 @@ import math
 import numpy as np
 import pandas as pd
 
+from bridgevbi.config.schema import schema_default
 from bridgevbi.errors import ScenarioError
 from bridgevbi.traffic.table import COLUMNS, _kind, make_table, validate_table
 from bridgevbi.traffic.vehicles import table_to_vehicles
@@ -49,6 +51,10 @@ from bridgevbi.traffic.vehicles import table_to_vehicles
 EVENT_TYPES = ("single", "following", "side_by_side", "staggered", "opposing", "multiple", "platoon")
 RELATIONS = ("side_by_side", "following", "staggered", "opposing")  # governing order
 
+#: Default lead-in [m]: the scenario schema's ``road.approach_length``, so that an event's
+#: first vehicle starts where the simulated road does.
+DEFAULT_LEAD_IN = schema_default("scenario", "road.approach_length")
+
 
 def _positive(value, key, allow_zero=False):
     try:
@@ -56,8 +62,9 @@ def _positive(value, key, allow_zero=False):
     except (TypeError, ValueError):
         raise ScenarioError(key, f"expected a number [m], got {value!r}") from None
     if not math.isfinite(v) or v < 0 or (v == 0 and not allow_zero):
-        raise ScenarioError(key, f"expected a {'non-negative' if allow_zero else 'positive'} "
-                                 f"length [m], got {value!r}")
+        raise ScenarioError(
+            key, f"expected a {'non-negative' if allow_zero else 'positive'} length [m], got {value!r}"
+        )
     return v
 
 
@@ -76,7 +83,7 @@ def presence(table: pd.DataFrame, bridge_length: float) -> tuple[np.ndarray, np.
 def _max_on_deck(t_in, t_out) -> int:
     times = np.concatenate([t_in, t_out])
     step = np.concatenate([np.ones(t_in.size), -np.ones(t_out.size)])
-    order = np.lexsort((step, times))   # at equal times a leaving vehicle goes first
+    order = np.lexsort((step, times))  # at equal times a leaving vehicle goes first
     return int(np.max(np.cumsum(step[order])))
 
 
@@ -97,7 +104,9 @@ def _relation(i, j, t_in, t_out, lane, direction, speed, length) -> str | None:
 
 def _presence_groups(order, t_in, t_out, vehicles_per_event=None, lane=None) -> list[list[int]]:
     """Connected components of the overlap graph of the presence intervals."""
-    groups, current, reach = [], [], -np.inf
+    groups: list[list[int]] = []
+    current: list[int] = []
+    reach = -np.inf
     for k in order:
         if current and t_in[k] >= reach:
             groups.append(current)
@@ -130,7 +139,7 @@ def _platoon_groups(order, t_in, t_out, vehicles_per_event=None, lane=None) -> l
     if lane is not None:
         start, end = platoon_window(t_in, lane)
         order = order[(t_in[order] >= start) & (t_in[order] <= end)]
-    return [order[i:i + n].tolist() for i in range(0, len(order) - n + 1, n)]
+    return [order[i : i + n].tolist() for i in range(0, len(order) - n + 1, n)]
 
 
 def _count(value, key) -> int:
@@ -143,9 +152,14 @@ def _count(value, key) -> int:
 GROUPINGS = {"presence": _presence_groups, "platoon": _platoon_groups}
 
 
-def cut_events(table: pd.DataFrame, bridge_length: float, lead_in_length: float = 50.0,
-               method: str = "presence", vehicles_per_event: int | None = None,
-               every_lane: bool = True):
+def cut_events(
+    table: pd.DataFrame,
+    bridge_length: float,
+    lead_in_length: float = DEFAULT_LEAD_IN,
+    method: str = "presence",
+    vehicles_per_event: int | None = None,
+    every_lane: bool = True,
+):
     """Cut a traffic stream into multiple-presence events (``method="presence"``) or into
     platoons of a fixed number of consecutive vehicles (``method="platoon"``).
 
@@ -172,7 +186,8 @@ def cut_events(table: pd.DataFrame, bridge_length: float, lead_in_length: float 
     bridge_length : float
         Deck length [m] (deck from x = 0 to x = bridge_length).
     lead_in_length : float
-        Approach [m] ahead of the deck entry that each event's first vehicle starts on.
+        Approach [m] ahead of the deck entry that each event's first vehicle starts on;
+        default :data:`DEFAULT_LEAD_IN`.
     method : {"presence", "platoon"}
         How the stream is grouped into events (:data:`GROUPINGS`).
     vehicles_per_event : int, optional
@@ -226,8 +241,8 @@ def cut_events(table: pd.DataFrame, bridge_length: float, lead_in_length: float 
         m = np.asarray(members)
         t0 = float(np.min(t_in[m] - lead_in_length / speed[m]))
         counts = dict.fromkeys(RELATIONS, 0)
-        active = []                      # members on the deck when the next one enters
-        for k in m:                      # m is in entry order
+        active: list[int] = []  # members on the deck when the next one enters
+        for k in m:  # m is in entry order
             active = [a for a in active if t_out[a] > t_in[k]]
             for a in active:
                 rel = _relation(a, k, t_in, t_out, lane, direction, speed, length)
@@ -239,46 +254,85 @@ def cut_events(table: pd.DataFrame, bridge_length: float, lead_in_length: float 
             etype = "platoon"
         else:
             etype = "single" if m.size == 1 else (present[0] if len(present) == 1 else "multiple")
-        summary.append({
-            "event_id": eid, "event_type": etype, "n_vehicles": int(m.size),
-            "max_on_deck": _max_on_deck(t_in[m], t_out[m]),
-            "total_weight_kN": math.fsum(weight[m]),
-            "start_time_s": float(t_in[m].min()),
-            "duration_s": float(t_out[m].max() - t_in[m].min()),
-            "time_origin_s": t0,
-            **{f"n_{r}": counts[r] for r in ("following", "side_by_side", "staggered", "opposing")},
-            "governing_relation": present[0] if present else "none",
-            "n_lanes": int(np.unique(lane[m]).size),
-        })
+        summary.append(
+            {
+                "event_id": eid,
+                "event_type": etype,
+                "n_vehicles": int(m.size),
+                "max_on_deck": _max_on_deck(t_in[m], t_out[m]),
+                "total_weight_kN": math.fsum(weight[m]),
+                "start_time_s": float(t_in[m].min()),
+                "duration_s": float(t_out[m].max() - t_in[m].min()),
+                "time_origin_s": t0,
+                **{f"n_{r}": counts[r] for r in ("following", "side_by_side", "staggered", "opposing")},
+                "governing_relation": present[0] if present else "none",
+                "n_lanes": int(np.unique(lane[m]).size),
+            }
+        )
         rows.extend(m.tolist())
         event_ids.extend([eid] * m.size)
         t0s.extend([t0] * m.size)
 
     idx = np.asarray(rows, dtype=int)
-    t0s = np.asarray(t0s, float)
+    t0_arr = np.asarray(t0s, float)
     sub = table.iloc[idx] if idx.size else table.iloc[[]]
     cols = {c: sub[c].tolist() for c in COLUMNS}
-    t_rel = t_in[idx] - t0s
+    t_rel = t_in[idx] - t0_arr
     cols["entry_time_s"] = t_rel
     d, v = direction[idx], speed[idx]
     cols["position_m"] = np.where(d > 0, -v * t_rel, bridge_length + v * t_rel)
-    attrs = {**copy.deepcopy(table.attrs), "bridge_length_m": bridge_length,
-             "lead_in_length_m": lead_in_length}
-    extra = {c: (_kind(table[c]), sub[c].tolist()) for c in table.columns
-             if c not in COLUMNS and c != "stream_entry_time_s"}
+    attrs = {
+        **copy.deepcopy(table.attrs),
+        "bridge_length_m": bridge_length,
+        "lead_in_length_m": lead_in_length,
+    }
+    extra = {
+        c: (_kind(table[c]), sub[c].tolist())
+        for c in table.columns
+        if c not in COLUMNS and c != "stream_entry_time_s"
+    }
     extra.update({"event_id": ("int64", event_ids), "stream_entry_time_s": ("float64", t_in[idx])})
     vehicles = make_table(cols, attrs=attrs, extra=extra)
-    columns = ["event_id", "event_type", "n_vehicles", "max_on_deck", "total_weight_kN",
-               "start_time_s", "duration_s", "time_origin_s", "n_following", "n_side_by_side",
-               "n_staggered", "n_opposing", "governing_relation", "n_lanes"]
+    columns = [
+        "event_id",
+        "event_type",
+        "n_vehicles",
+        "max_on_deck",
+        "total_weight_kN",
+        "start_time_s",
+        "duration_s",
+        "time_origin_s",
+        "n_following",
+        "n_side_by_side",
+        "n_staggered",
+        "n_opposing",
+        "governing_relation",
+        "n_lanes",
+    ]
     summary = pd.DataFrame(summary, columns=columns).astype(
-        {"event_id": "int64", "n_vehicles": "int64", "max_on_deck": "int64", "n_following": "int64",
-         "n_side_by_side": "int64", "n_staggered": "int64", "n_opposing": "int64", "n_lanes": "int64",
-         "total_weight_kN": "float64", "start_time_s": "float64", "duration_s": "float64",
-         "time_origin_s": "float64"})
-    summary.attrs.update({"bridge_length_m": bridge_length, "lead_in_length_m": lead_in_length,
-                          "n_lanes_stream": int(np.unique(lane).size),
-                          "vehicles_left_out": int(len(table) - idx.size)})
+        {
+            "event_id": "int64",
+            "n_vehicles": "int64",
+            "max_on_deck": "int64",
+            "n_following": "int64",
+            "n_side_by_side": "int64",
+            "n_staggered": "int64",
+            "n_opposing": "int64",
+            "n_lanes": "int64",
+            "total_weight_kN": "float64",
+            "start_time_s": "float64",
+            "duration_s": "float64",
+            "time_origin_s": "float64",
+        }
+    )
+    summary.attrs.update(
+        {
+            "bridge_length_m": bridge_length,
+            "lead_in_length_m": lead_in_length,
+            "n_lanes_stream": int(np.unique(lane).size),
+            "vehicles_left_out": int(len(table) - idx.size),
+        }
+    )
     if method == "platoon" and every_lane:
         summary.attrs["platoon_window_s"] = [float(v) for v in platoon_window(t_in, lane)]
     return vehicles, summary
@@ -305,9 +359,13 @@ def event_statistics(summary: pd.DataFrame, stream_duration_s: float) -> pd.Data
     try:
         duration = float(stream_duration_s)
     except (TypeError, ValueError):
-        raise ScenarioError("stream_duration_s", f"expected a duration [s], got {stream_duration_s!r}") from None
+        raise ScenarioError(
+            "stream_duration_s", f"expected a duration [s], got {stream_duration_s!r}"
+        ) from None
     if not (math.isfinite(duration) and duration > 0):
-        raise ScenarioError("stream_duration_s", f"expected a positive duration [s], got {stream_duration_s!r}")
+        raise ScenarioError(
+            "stream_duration_s", f"expected a positive duration [s], got {stream_duration_s!r}"
+        )
     missing = [c for c in ("event_type", "n_vehicles", "max_on_deck", "total_weight_kN") if c not in summary]
     if missing:
         raise ScenarioError("summary", f"missing columns {missing}; expected the summary of cut_events")
@@ -316,20 +374,31 @@ def event_statistics(summary: pd.DataFrame, stream_duration_s: float) -> pd.Data
     for etype in EVENT_TYPES + ("all",):
         s = summary if etype == "all" else summary[summary["event_type"] == etype]
         n = len(s)
-        out.append({
-            "event_type": etype, "count": n, "per_hour": n * 3600.0 / duration,
-            "fraction": n / total if total else float("nan"),
-            "mean_n_vehicles": float(s["n_vehicles"].mean()) if n else float("nan"),
-            "mean_max_on_deck": float(s["max_on_deck"].mean()) if n else float("nan"),
-            "max_on_deck": int(s["max_on_deck"].max()) if n else 0,
-            "mean_total_weight_kN": float(s["total_weight_kN"].mean()) if n else float("nan"),
-            "max_total_weight_kN": float(s["total_weight_kN"].max()) if n else float("nan"),
-        })
+        out.append(
+            {
+                "event_type": etype,
+                "count": n,
+                "per_hour": n * 3600.0 / duration,
+                "fraction": n / total if total else float("nan"),
+                "mean_n_vehicles": float(s["n_vehicles"].mean()) if n else float("nan"),
+                "mean_max_on_deck": float(s["max_on_deck"].mean()) if n else float("nan"),
+                "max_on_deck": int(s["max_on_deck"].max()) if n else 0,
+                "mean_total_weight_kN": float(s["total_weight_kN"].mean()) if n else float("nan"),
+                "max_total_weight_kN": float(s["total_weight_kN"].max()) if n else float("nan"),
+            }
+        )
     return pd.DataFrame(out)
 
 
-def events_to_scenarios(vehicles_by_event: pd.DataFrame, bridge: dict, road: dict, solver: dict,
-                        output: dict, seed: int = 0, database=None) -> list[dict]:
+def events_to_scenarios(
+    vehicles_by_event: pd.DataFrame,
+    bridge: dict,
+    road: dict,
+    solver: dict,
+    output: dict,
+    seed: int = 0,
+    database=None,
+) -> list[dict]:
     """One complete engine scenario (README, scenario format) per event.
 
     Parameters
@@ -363,18 +432,24 @@ def events_to_scenarios(vehicles_by_event: pd.DataFrame, bridge: dict, road: dic
         except (TypeError, ValueError):
             raise ScenarioError("bridge.spans", "expected span lengths [m]") from None
         if abs(total - float(length)) > 1e-9 * max(1.0, float(length)):
-            raise ScenarioError("bridge.spans", f"the spans add up to {total:g} m but the events were "
-                                                f"cut for a {float(length):g} m deck")
+            raise ScenarioError(
+                "bridge.spans",
+                f"the spans add up to {total:g} m but the events were cut for a {float(length):g} m deck",
+            )
     road = copy.deepcopy(road)
     if "approach_length" not in road:
-        road["approach_length"] = float(vehicles_by_event.attrs.get("lead_in_length_m", 50.0))
+        road["approach_length"] = float(vehicles_by_event.attrs.get("lead_in_length_m", DEFAULT_LEAD_IN))
     out = []
     for eid, rows in vehicles_by_event.groupby("event_id", sort=True):
-        scenario = {"name": f"event_{int(eid)}", "seed": int(seed),
-                    "bridge": copy.deepcopy(bridge),
-                    "vehicles": table_to_vehicles(rows.reset_index(drop=True), 0.0, database),
-                    "road": copy.deepcopy(road), "solver": copy.deepcopy(solver),
-                    "output": copy.deepcopy(output)}
+        scenario = {
+            "name": f"event_{int(eid)}",
+            "seed": int(seed),
+            "bridge": copy.deepcopy(bridge),
+            "vehicles": table_to_vehicles(rows.reset_index(drop=True), 0.0, database),
+            "road": copy.deepcopy(road),
+            "solver": copy.deepcopy(solver),
+            "output": copy.deepcopy(output),
+        }
         if database is not None:
             scenario["vehicle_database"] = str(database)
         out.append(scenario)

@@ -58,8 +58,15 @@ def _need(table, columns, key):
         raise ScenarioError(key, f"missing columns {missing}")
 
 
-def plot_traffic_sample(table: pd.DataFrame, ax=None, path=None, *, x: str = "position_m",
-                        color_by: str = "model", title: str | None = None) -> Figure:
+def plot_traffic_sample(
+    table: pd.DataFrame,
+    ax=None,
+    path=None,
+    *,
+    x: str = "position_m",
+    color_by: str = "model",
+    title: str | None = None,
+) -> Figure:
     """Vehicle weight against position, coloured by model, like TVDUM Fig. 8.
 
     Parameters
@@ -87,26 +94,43 @@ def plot_traffic_sample(table: pd.DataFrame, ax=None, path=None, *, x: str = "po
     pos = table[x].to_numpy(dtype=float)
     weight = table["gross_weight_kN"].to_numpy(dtype=float)
     groups = table[color_by].astype(str).to_numpy()
-    names = sorted(set(groups), key=lambda s: (len(s), s))          # M1 < M2 < … < M10
+    names = sorted(set(groups), key=lambda s: (len(s), s))  # M1 < M2 < … < M10
     cmap = matplotlib.colormaps["tab10"]
     colours = {name: cmap(k % 10) for k, name in enumerate(names)}
-    streams = sorted(set(zip(table["direction"].astype(int), table["lane"].astype(int))),
-                     key=lambda dl: (-dl[0], dl[1]))
+    streams = sorted(
+        set(zip(table["direction"].astype(int), table["lane"].astype(int))), key=lambda dl: (-dl[0], dl[1])
+    )
     marker = {dl: _MARKERS[k % len(_MARKERS)] for k, dl in enumerate(streams)}
     for name in names:
         sel = groups == name
         ax.vlines(pos[sel], 0.0, weight[sel], colors=[colours[name]], linewidth=1.2)
     for dl in streams:
-        sel = (table["direction"].astype(int).to_numpy() == dl[0]) & \
-              (table["lane"].astype(int).to_numpy() == dl[1])
-        ax.scatter(pos[sel], weight[sel], c=[colours[g] for g in groups[sel]], marker=marker[dl],
-                   s=18, zorder=3, edgecolors="none")
+        sel = (table["direction"].astype(int).to_numpy() == dl[0]) & (
+            table["lane"].astype(int).to_numpy() == dl[1]
+        )
+        ax.scatter(
+            pos[sel],
+            weight[sel],
+            c=[colours[g] for g in groups[sel]],
+            marker=marker[dl],
+            s=18,
+            zorder=3,
+            edgecolors="none",
+        )
     handles = [Line2D([], [], color=colours[n], marker="o", linestyle="-", label=n) for n in names]
     if len(streams) > 1:
-        handles += [Line2D([], [], color="0.3", marker=marker[dl], linestyle="none",
-                           label=f"direction {dl[0]:+d}, lane {dl[1]}") for dl in streams]
-    ax.legend(handles=handles, fontsize="small", loc="upper left", bbox_to_anchor=(1.0, 1.0),
-              frameon=False)
+        handles += [
+            Line2D(
+                [],
+                [],
+                color="0.3",
+                marker=marker[dl],
+                linestyle="none",
+                label=f"direction {dl[0]:+d}, lane {dl[1]}",
+            )
+            for dl in streams
+        ]
+    ax.legend(handles=handles, fontsize="small", loc="upper left", bbox_to_anchor=(1.0, 1.0), frameon=False)
     ax.set_xlabel("Position [m]" if x == "position_m" else f"{x} [m]")
     ax.set_ylabel("Gross vehicle weight [kN]")
     ax.set_ylim(0.0, max(float(np.nanmax(weight, initial=1.0)) * 1.25, 1.0))
@@ -118,9 +142,17 @@ def plot_traffic_sample(table: pd.DataFrame, ax=None, path=None, *, x: str = "po
     return fig
 
 
-def plot_space_time(trajectories: pd.DataFrame, direction: int = 1, lane: int = 0, ax=None,
-                    path=None, *, time_range=None, road_length=None,
-                    max_points: int = 400_000) -> Figure:
+def plot_space_time(
+    trajectories: pd.DataFrame,
+    direction: int = 1,
+    lane: int = 0,
+    ax=None,
+    path=None,
+    *,
+    time_range=None,
+    road_length=None,
+    max_points: int = 400_000,
+) -> Figure:
     """Space–time diagram of one lane of the cellular automaton.
 
     Parameters
@@ -151,22 +183,34 @@ def plot_space_time(trajectories: pd.DataFrame, direction: int = 1, lane: int = 
     if time_range is not None:
         sel = sel[(sel["time_s"] >= time_range[0]) & (sel["time_s"] <= time_range[1])]
     if sel.empty:
-        raise ScenarioError("lane", f"no vehicle in direction {direction}, lane {lane}"
-                                    + (f" during {time_range}" if time_range is not None else ""))
+        raise ScenarioError(
+            "lane",
+            f"no vehicle in direction {direction}, lane {lane}"
+            + (f" during {time_range}" if time_range is not None else ""),
+        )
     times = np.unique(sel["time_s"].to_numpy())
     stride = max(1, int(np.ceil(len(sel) / max_points)))
-    if stride > 1:          # keep whole rows (every stride-th time), so the diagram stays readable
+    if stride > 1:  # keep whole rows (every stride-th time), so the diagram stays readable
         sel = sel[np.isin(sel["time_s"].to_numpy(), times[::stride])]
     fig, ax = _new_axes(ax, (7.0, 6.0))
     s = np.mod(sel["position_m"].to_numpy(dtype=float), float(L))
     t = sel["time_s"].to_numpy(dtype=float)
     v = sel["speed_mps"].to_numpy(dtype=float)
-    marks = ax.scatter(s, t, c=v, s=2.0, marker="s", cmap="viridis", vmin=0.0,
-                       vmax=max(float(np.nanmax(v, initial=1.0)), 1e-9), edgecolors="none",
-                       rasterized=True)
+    marks = ax.scatter(
+        s,
+        t,
+        c=v,
+        s=2.0,
+        marker="s",
+        cmap="viridis",
+        vmin=0.0,
+        vmax=max(float(np.nanmax(v, initial=1.0)), 1e-9),
+        edgecolors="none",
+        rasterized=True,
+    )
     fig.colorbar(marks, ax=ax, label="Speed [m/s]")
     ax.set_xlim(0.0, float(L))
-    ax.set_ylim(float(t.max()), float(t.min()))               # time runs downwards
+    ax.set_ylim(float(t.max()), float(t.min()))  # time runs downwards
     ax.set_xlabel("Position along the road [m]")
     ax.set_ylabel("Time [s]")
     ax.set_title(f"Space–time diagram, direction {direction:+d}, lane {lane}")

@@ -77,14 +77,16 @@ from __future__ import annotations
 
 import copy
 import math
+from typing import Any, cast
 
 import numpy as np
 import scipy.stats
 
 from bridgevbi.config.loading import read_mapping
-from bridgevbi.config.schema import load_schema, validate_against_schema
+from bridgevbi.config.schema import load_schema, schema_default, validate_against_schema
 from bridgevbi.errors import ScenarioError
 from bridgevbi.traffic.table import make_table
+from bridgevbi.validate import check_keys
 from bridgevbi.vehicles.database import load_vehicle_database
 from bridgevbi.vehicles.model import GRAVITY
 
@@ -102,7 +104,7 @@ TVDUM_SPACING = {
 
 #: Default per-class weight model: share of empty vehicles and the beta shapes (a, b) of the
 #: empty and loaded humps of X = (W - W_e) / (W_l - W_e) (assumptions; module docstring).
-EMPTY_LOADED = {"empty_share": 0.3, "empty_beta": (2.0, 8.0), "loaded_beta": (8.0, 2.0)}
+EMPTY_LOADED: dict[str, Any] = {"empty_share": 0.3, "empty_beta": (2.0, 8.0), "loaded_beta": (8.0, 2.0)}
 
 #: Weight models (``weight.model``).
 WEIGHT_MODELS = ("empty_loaded", "tvdum_table2", "database")
@@ -116,6 +118,7 @@ _N_COMPONENTS = 5  # class, weight, gap, speed, phase
 
 
 # --------------------------------------------------------------------------- distributions
+
 
 class _Fixed:
     def __init__(self, value):
@@ -187,7 +190,7 @@ class _BetaMixture:
         q = self.f_lo + np.asarray(u, float) * (self.f_hi - self.f_lo)
         a = np.full(np.shape(q), self.lower)
         b = np.full(np.shape(q), self.upper)
-        for _ in range(60):          # 2^-60 of the interval: below double precision of W
+        for _ in range(60):  # 2^-60 of the interval: below double precision of W
             mid = 0.5 * (a + b)
             below = self._raw_cdf(mid) < q
             a = np.where(below, mid, a)
@@ -224,10 +227,9 @@ def _lognormal(mu, sigma):
 
 
 def _only(cfg: dict, allowed: set, key: str, what: str):
-    extra = sorted(set(cfg) - allowed - {"distribution"})
-    if extra:
-        raise ScenarioError(f"{key}.{extra[0]}", f"not used by the {what} distribution; "
-                                                 f"expected {sorted(allowed)}")
+    check_keys(
+        [k for k in cfg if k != "distribution"], allowed, key, problem=f"not used by the {what} distribution"
+    )
 
 
 def gap_distribution(cfg: dict, key: str = "spacing"):
@@ -247,7 +249,8 @@ def gap_distribution(cfg: dict, key: str = "spacing"):
             raise ScenarioError(key, "give exactly one of rate [1/m], scale [m] or mean [m] of the gamma gap")
         a = float(cfg["shape"])
         scale = {"rate": lambda v: 1.0 / v, "scale": lambda v: v, "mean": lambda v: v / a}[given[0]](
-            float(cfg[given[0]]))
+            float(cfg[given[0]])
+        )
         return _Truncated(scipy.stats.gamma(a=a, scale=scale))
     _only(cfg, {"mean", "sd", "mu", "sigma"}, key, kind)
     mu, sigma = _lognormal_params(cfg, key, "gap [m]")
@@ -284,7 +287,9 @@ def speed_distribution(cfg: dict, key: str = "speed"):
     try:
         return _Truncated(frozen, lo, hi)
     except ValueError:
-        raise ScenarioError(key, f"the distribution has no probability in [min, max] = [{lo}, {hi}] m/s") from None
+        raise ScenarioError(
+            key, f"the distribution has no probability in [min, max] = [{lo}, {hi}] m/s"
+        ) from None
 
 
 def lightest_weight_kN(entry: dict) -> float:
@@ -310,6 +315,7 @@ def lightest_weight_kN(entry: dict) -> float:
 
 # --------------------------------------------------------------------------- configuration
 
+
 def _class_mix(spec, key: str, db: dict) -> tuple[list, np.ndarray]:
     if spec == "uniform":
         shares = {m: 1.0 for m in TVDUM_CLASSES}
@@ -317,9 +323,8 @@ def _class_mix(spec, key: str, db: dict) -> tuple[list, np.ndarray]:
         shares = {"M1": 0.3, **{m: 0.7 / 6 for m in TVDUM_CLASSES[1:]}}
     else:
         shares = {m: float(v) for m, v in spec.items()}
+    check_keys(shares, sorted(db), key, problem="unknown database id")
     for m in shares:
-        if m not in db:
-            raise ScenarioError(f"{key}.{m}", f"unknown database id; expected one of {sorted(db)}")
         if "axle_loads" not in db[m]["parameters"]:
             raise ScenarioError(f"{key}.{m}", "this database vehicle has no axle loads to scale")
     total = sum(shares.values())
@@ -344,11 +349,15 @@ def class_weights_kN(entry: dict, override: dict | None = None, key: str = "weig
         elif db_name in entry:
             out.append(float(entry[db_name]) / 1e3)
         else:
-            raise ScenarioError(f"{key}.{name}", f"the database entry has no {db_name}; give {name} [kN] "
-                                                 "in weight.per_class or use weight.model: tvdum_table2")
+            raise ScenarioError(
+                f"{key}.{name}",
+                f"the database entry has no {db_name}; give {name} [kN] "
+                "in weight.per_class or use weight.model: tvdum_table2",
+            )
     if not out[1] > out[0] > 0:
-        raise ScenarioError(f"{key}.legal", f"expected 0 < tare < legal [kN], got tare {out[0]:g}, "
-                                            f"legal {out[1]:g}")
+        raise ScenarioError(
+            f"{key}.legal", f"expected 0 < tare < legal [kN], got tare {out[0]:g}, legal {out[1]:g}"
+        )
     return out[0], out[1]
 
 
@@ -374,7 +383,9 @@ def _mixture_params(cfg: dict, key: str, base: dict) -> dict:
     if "empty_share" in cfg:
         p = float(cfg["empty_share"])
         if not 0.0 <= p <= 1.0:
-            raise ScenarioError(f"{key}.empty_share", f"expected a share in [0, 1], got {cfg['empty_share']!r}")
+            raise ScenarioError(
+                f"{key}.empty_share", f"expected a share in [0, 1], got {cfg['empty_share']!r}"
+            )
         out["empty_share"] = p
     for name in ("empty_beta", "loaded_beta"):
         if name in cfg:
@@ -388,30 +399,27 @@ def _weight_distributions(cfg: dict, key: str, models: list, db: dict) -> dict:
     if model not in WEIGHT_MODELS:
         raise ScenarioError(f"{key}.model", f"expected one of {list(WEIGHT_MODELS)}, got {model!r}")
     per = cfg.get("per_class", {})
-    for m in per:
-        if m not in db:
-            raise ScenarioError(f"{key}.per_class.{m}", f"unknown database id; expected one of {sorted(db)}")
+    check_keys(per, sorted(db), f"{key}.per_class", problem="unknown database id")
     if model == "database":
-        extra = sorted(set(cfg) - {"model"})
-        if extra:
-            raise ScenarioError(f"{key}.{extra[0]}", "not used with model: database")
+        check_keys(cfg, ("model",), key, problem="not used with model: database")
         return {m: _Fixed(sum(db[m]["parameters"]["axle_loads"]) / 1e3) for m in models}
-    allowed = ({"model", "per_class", "min_factor"}
-               | (_MIXTURE_KEYS if model == "empty_loaded" else _LOGNORMAL_KEYS))
+    allowed = {"model", "per_class", "min_factor"} | (
+        _MIXTURE_KEYS if model == "empty_loaded" else _LOGNORMAL_KEYS
+    )
     extra = sorted(set(cfg) - allowed)
     if extra:
         other = "tvdum_table2" if model == "empty_loaded" else "empty_loaded"
         hint = f" (a key of model {other})" if extra[0] in _LOGNORMAL_KEYS | _MIXTURE_KEYS else ""
-        raise ScenarioError(f"{key}.{extra[0]}", f"not used by weight model {model}{hint}; "
-                                                 f"expected {sorted(allowed)}")
-    per_allowed = {"tare", "legal"} | _MIXTURE_KEYS if model == "empty_loaded" else {"mean", "sd", "mu", "sigma"}
+        raise ScenarioError(
+            f"{key}.{extra[0]}", f"not used by weight model {model}{hint}; expected {sorted(allowed)}"
+        )
+    per_allowed = (
+        {"tare", "legal"} | _MIXTURE_KEYS if model == "empty_loaded" else {"mean", "sd", "mu", "sigma"}
+    )
     for m, spec in per.items():
-        bad = sorted(set(spec) - per_allowed)
-        if bad:
-            raise ScenarioError(f"{key}.per_class.{m}.{bad[0]}", f"not used by weight model {model}; "
-                                                                 f"expected {sorted(per_allowed)}")
+        check_keys(spec, per_allowed, f"{key}.per_class.{m}", problem=f"not used by weight model {model}")
     factor = float(cfg.get("min_factor", 1.2))
-    out = {}
+    out: dict[str, _BetaMixture | _Truncated] = {}
     if model == "empty_loaded":
         base = _mixture_params(cfg, key, EMPTY_LOADED)
         for m in models:
@@ -421,17 +429,21 @@ def _weight_distributions(cfg: dict, key: str, models: list, db: dict) -> dict:
             par = _mixture_params(spec, kk, base)
             lo = max(tare, factor * lightest_weight_kN(db[m]))
             try:
-                out[m] = _BetaMixture(tare, legal, par["empty_share"], par["empty_beta"], par["loaded_beta"],
-                                      lower=lo)
+                out[m] = _BetaMixture(
+                    tare, legal, par["empty_share"], par["empty_beta"], par["loaded_beta"], lower=lo
+                )
             except ValueError:
-                raise ScenarioError(kk, f"class {m}: the legal weight {legal:.2f} kN is below the lightest "
-                                        f"weight {lo:.2f} kN its model can represent") from None
+                raise ScenarioError(
+                    kk,
+                    f"class {m}: the legal weight {legal:.2f} kN is below the lightest "
+                    f"weight {lo:.2f} kN its model can represent",
+                ) from None
         return out
     glob = {k: cfg[k] for k in ("mean", "sd", "mu", "sigma") if k in cfg}
-    base = _lognormal_params(glob, key, "weight [kN]", default=TVDUM_WEIGHT)
+    mu_sigma = _lognormal_params(glob, key, "weight [kN]", default=TVDUM_WEIGHT)
     w_max = float(cfg.get("max", 1000.0))
     for m in models:
-        mu, sigma = _lognormal_params(per[m], f"{key}.per_class.{m}", "weight [kN]") if m in per else base
+        mu, sigma = _lognormal_params(per[m], f"{key}.per_class.{m}", "weight [kN]") if m in per else mu_sigma
         lo = factor * lightest_weight_kN(db[m])
         if "min" in cfg:
             lo = max(lo, float(cfg["min"]))
@@ -440,7 +452,9 @@ def _weight_distributions(cfg: dict, key: str, models: list, db: dict) -> dict:
         try:
             out[m] = _Truncated(_lognormal(mu, sigma), lo, w_max)
         except ValueError:
-            raise ScenarioError(key, f"class {m}: no probability between {lo:.2f} and {w_max:.2f} kN") from None
+            raise ScenarioError(
+                key, f"class {m}: no probability between {lo:.2f} and {w_max:.2f} kN"
+            ) from None
     return out
 
 
@@ -476,7 +490,7 @@ def fit_empty_loaded(table, min_vehicles: int = 30, database=None) -> dict:
         tare, legal = tare - 0.005 * span, legal + 0.005 * span
         x = (w - tare) / (legal - tare)
 
-        def nll(theta):
+        def nll(theta, x=x):  # x bound now: the optimiser calls nll within this iteration only
             p = 1.0 / (1.0 + math.exp(-theta[0]))
             ae, be, al, bl = np.exp(theta[1:])
             if ae / (ae + be) >= al / (al + bl):
@@ -485,14 +499,25 @@ def fit_empty_loaded(table, min_vehicles: int = 30, database=None) -> dict:
             return -float(np.sum(np.log(np.maximum(f, 1e-300))))
 
         a0 = EMPTY_LOADED
-        theta0 = np.array([math.log(a0["empty_share"] / (1 - a0["empty_share"])),
-                           *np.log(a0["empty_beta"]), *np.log(a0["loaded_beta"])])
-        res = scipy.optimize.minimize(nll, theta0, method="Nelder-Mead",
-                                      options={"maxiter": 4000, "xatol": 1e-6, "fatol": 1e-8})
+        theta0 = np.array(
+            [
+                math.log(a0["empty_share"] / (1 - a0["empty_share"])),
+                *np.log(a0["empty_beta"]),
+                *np.log(a0["loaded_beta"]),
+            ]
+        )
+        res = scipy.optimize.minimize(
+            nll, theta0, method="Nelder-Mead", options={"maxiter": 4000, "xatol": 1e-6, "fatol": 1e-8}
+        )
         p = 1.0 / (1.0 + math.exp(-res.x[0]))
         ae, be, al, bl = (float(v) for v in np.exp(res.x[1:]))
-        out[str(m)] = {"tare": float(tare), "legal": float(legal), "empty_share": float(p),
-                       "empty_beta": [ae, be], "loaded_beta": [al, bl]}
+        out[str(m)] = {
+            "tare": float(tare),
+            "legal": float(legal),
+            "empty_share": float(p),
+            "empty_beta": [ae, be],
+            "loaded_beta": [al, bl],
+        }
     return out
 
 
@@ -503,10 +528,7 @@ def _unknown_keys(data, schema: dict, root: dict, key: str) -> None:
     if isinstance(data, dict) and schema.get("type") == "object":
         props = schema.get("properties", {})
         if schema.get("additionalProperties") is False:
-            for k in data:
-                if k not in props:
-                    raise ScenarioError(f"{key}.{k}" if key else str(k),
-                                        f"unknown key; allowed keys: {sorted(props)}")
+            check_keys(data, sorted(props), key)
         for k, v in data.items():
             if k in props:
                 _unknown_keys(v, props[k], root, f"{key}.{k}" if key else str(k))
@@ -530,18 +552,26 @@ def resolve_config(config) -> dict:
     zone = [float(v) for v in config.get("no_overlap_zone", DEFAULT_ZONE)]
     if not zone[0] <= 0.0 <= zone[1]:
         raise ScenarioError("no_overlap_zone", f"expected [start <= 0, end >= 0] [m], got {zone}")
-    top = {k: config[k] for k in ("operation", "n_vehicles", "duration", "classes", "weight",
-                                  "spacing", "speed") if k in config}
+    top = {
+        k: config[k]
+        for k in ("operation", "n_vehicles", "duration", "classes", "weight", "spacing", "speed")
+        if k in config
+    }
     lanes = []
     seen = set()
-    for i, lane in enumerate(config.get("lanes", [{"lane": 0, "direction": 1}])):
+    for i, lane in enumerate(config.get("lanes", schema_default("traffic", "lanes"))):
         if lane["lane"] in seen:
-            raise ScenarioError(f"lanes[{i}].lane", f"lane {lane['lane']} is given twice; expected unique lanes")
+            raise ScenarioError(
+                f"lanes[{i}].lane", f"lane {lane['lane']} is given twice; expected unique lanes"
+            )
         seen.add(lane["lane"])
         merged = {**top, **lane}
         if "n_vehicles" in merged and "duration" in merged:
-            k = f"lanes[{i}].duration" if "duration" in lane else (
-                f"lanes[{i}].n_vehicles" if "n_vehicles" in lane else "duration")
+            k = (
+                f"lanes[{i}].duration"
+                if "duration" in lane
+                else (f"lanes[{i}].n_vehicles" if "n_vehicles" in lane else "duration")
+            )
             raise ScenarioError(k, "give n_vehicles or duration, not both")
         if "n_vehicles" not in merged and "duration" not in merged:
             merged["n_vehicles"] = DEFAULT_N_VEHICLES
@@ -551,13 +581,17 @@ def resolve_config(config) -> dict:
         merged.setdefault("speed", copy.deepcopy(DEFAULT_SPEED))
         merged.setdefault("classes", "uniform")
         merged.setdefault("weight", {})
-        merged.setdefault("direction", 1)
+        merged.setdefault("direction", schema_default("traffic", "lanes.direction"))
         merged["_keys"] = {k: (f"lanes[{i}].{k}" if k in lane else k) for k in merged}
         lanes.append(merged)
-    return {"method": "monte_carlo", "seed": int(config.get("seed", 0)),
-            "vehicle_database": config.get("vehicle_database"),
-            "bridge_length": float(config.get("bridge_length", 0.0)),
-            "no_overlap_zone": zone, "lanes": lanes}
+    return {
+        "method": "monte_carlo",
+        "seed": int(config.get("seed", schema_default("traffic", "seed"))),
+        "vehicle_database": config.get("vehicle_database"),
+        "bridge_length": float(config.get("bridge_length", schema_default("traffic", "bridge_length"))),
+        "no_overlap_zone": zone,
+        "lanes": lanes,
+    }
 
 
 # --------------------------------------------------------------------------- sampling
@@ -570,8 +604,9 @@ _BYTES_PER_VEHICLE = 900
 
 
 def _lane_rngs(seed: int, lane: int) -> list:
-    return [np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(lane, c)))
-            for c in range(_N_COMPONENTS)]
+    return [
+        np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(lane, c))) for c in range(_N_COMPONENTS)
+    ]
 
 
 def _sample_lane(spec: dict, seed: int, db: dict, zone, bridge_length: float) -> dict:
@@ -588,17 +623,24 @@ def _sample_lane(spec: dict, seed: int, db: dict, zone, bridge_length: float) ->
 
     r_class, r_weight, r_gap, r_speed, r_phase = _lane_rngs(seed, spec["lane"])
     n_target = spec.get("n_vehicles")
-    duration = spec.get("duration")
+    # a lane has n_vehicles or a duration [s] (resolve_config): duration is read only without n_vehicles
+    duration = cast(float, spec.get("duration"))
     u_phase = r_phase.random()
-    uc, uw, ug, uv = [], [], [], []
+    uc: list[np.ndarray] = []
+    uw: list[np.ndarray] = []
+    ug: list[np.ndarray] = []
+    uv: list[np.ndarray] = []
     expected = n_target if n_target is not None else duration * speed.mean() / h_mean
     if expected > MAX_VEHICLES_PER_LANE:
         which = keys["n_vehicles"] if n_target is not None else keys["duration"]
-        raise ScenarioError(which, f"lane {spec['lane']} would hold about {expected:.3g} vehicles "
-                                   f"(mean headway {h_mean:.3g} m at {speed.mean():.3g} m/s), more than "
-                                   f"the {MAX_VEHICLES_PER_LANE:.0e} a table can hold in memory here "
-                                   f"(about {MAX_VEHICLES_PER_LANE * _BYTES_PER_VEHICLE / 1e9:.0f} GB); "
-                                   "sample a long record in parts")
+        raise ScenarioError(
+            which,
+            f"lane {spec['lane']} would hold about {expected:.3g} vehicles "
+            f"(mean headway {h_mean:.3g} m at {speed.mean():.3g} m/s), more than "
+            f"the {MAX_VEHICLES_PER_LANE:.0e} a table can hold in memory here "
+            f"(about {MAX_VEHICLES_PER_LANE * _BYTES_PER_VEHICLE / 1e9:.0f} GB); "
+            "sample a long record in parts",
+        )
     chunk = n_target or max(64, int(1.2 * duration * speed.mean() / h_mean) + 16)
     while True:
         for arr, rng in ((uc, r_class), (uw, r_weight), (ug, r_gap), (uv, r_speed)):
@@ -607,7 +649,7 @@ def _sample_lane(spec: dict, seed: int, db: dict, zone, bridge_length: float) ->
         v = speed.ppf(np.concatenate(uv))
         g = gap.ppf(np.concatenate(ug))
         L = lengths[cls]
-        ratio = v[:-1] / v[1:]                       # leader / follower
+        ratio = v[:-1] / v[1:]  # leader / follower
         s_star = np.where(ratio > 1.0, zone[0], zone[1])
         dt = (g[1:] + L[:-1] - s_star * (ratio - 1.0)) / v[:-1]
         t = u_phase * h_mean / v[0] + np.concatenate([[0.0], np.cumsum(dt)])
@@ -624,16 +666,23 @@ def _sample_lane(spec: dict, seed: int, db: dict, zone, bridge_length: float) ->
     for j, m in enumerate(models):
         sel = cls == j
         w[sel] = weights[m].ppf(u_w[sel])
-    per = spec["weight"].get("per_class", {}) if spec["weight"].get("model", "empty_loaded") == "empty_loaded" else {}
+    per = (
+        spec["weight"].get("per_class", {})
+        if spec["weight"].get("model", "empty_loaded") == "empty_loaded"
+        else {}
+    )
     legal = np.array([legal_weight_kN(db[m], per.get(m)) for m in models])
     d = int(spec["direction"])
     return {
         "loaded_fraction": w / legal[cls],
-        "lane": np.full(n, spec["lane"]), "direction": np.full(n, d),
-        "model": [models[c] for c in cls], "gross_weight_kN": w,
+        "lane": np.full(n, spec["lane"]),
+        "direction": np.full(n, d),
+        "model": [models[c] for c in cls],
+        "gross_weight_kN": w,
         "axle_loads_kN": [list(fractions[c] * wi) for c, wi in zip(cls, w)],
         "axle_spacings_m": [list(params[c]["axle_spacings"]) for c in cls],
-        "speed_mps": v, "entry_time_s": t,
+        "speed_mps": v,
+        "entry_time_s": t,
         "position_m": -v * t if d > 0 else bridge_length + v * t,
     }
 
@@ -665,23 +714,42 @@ def sample_traffic(config, seed: int | None = None, database=None):
             raise ScenarioError("seed", f"expected an integer >= 0, got {seed!r}")
         cfg["seed"] = int(seed)
     db = load_vehicle_database(database or cfg["vehicle_database"])
-    parts = [_sample_lane(spec, cfg["seed"], db, cfg["no_overlap_zone"], cfg["bridge_length"])
-             for spec in cfg["lanes"]]
-    cols = {}
-    for name in ("lane", "direction", "gross_weight_kN", "speed_mps", "entry_time_s", "position_m",
-                 "loaded_fraction"):
+    parts = [
+        _sample_lane(spec, cfg["seed"], db, cfg["no_overlap_zone"], cfg["bridge_length"])
+        for spec in cfg["lanes"]
+    ]
+    cols: dict[str, np.ndarray | list] = {}
+    for name in (
+        "lane",
+        "direction",
+        "gross_weight_kN",
+        "speed_mps",
+        "entry_time_s",
+        "position_m",
+        "loaded_fraction",
+    ):
         cols[name] = np.concatenate([p[name] for p in parts])
     for name in ("model", "axle_loads_kN", "axle_spacings_m"):
         cols[name] = [x for p in parts for x in p[name]]
     order = np.lexsort((cols["lane"], cols["entry_time_s"]))
     cols = {k: ([v[i] for i in order] if isinstance(v, list) else v[order]) for k, v in cols.items()}
     cols["vehicle_id"] = np.arange(order.size)
-    lanes_meta = [{"lane": s["lane"], "direction": s["direction"],
-                   **({"n_vehicles": s["n_vehicles"]} if "n_vehicles" in s else {"duration_s": s["duration"]})}
-                  for s in cfg["lanes"]]
+    lanes_meta = [
+        {
+            "lane": s["lane"],
+            "direction": s["direction"],
+            **({"n_vehicles": s["n_vehicles"]} if "n_vehicles" in s else {"duration_s": s["duration"]}),
+        }
+        for s in cfg["lanes"]
+    ]
     public = {**cfg, "lanes": [{k: v for k, v in s.items() if k != "_keys"} for s in cfg["lanes"]]}
-    attrs = {"source": "monte_carlo", "seed": cfg["seed"], "bridge_length_m": cfg["bridge_length"],
-             "lanes": lanes_meta, "config": public}
+    attrs = {
+        "source": "monte_carlo",
+        "seed": cfg["seed"],
+        "bridge_length_m": cfg["bridge_length"],
+        "lanes": lanes_meta,
+        "config": public,
+    }
     durations = {s.get("duration") for s in cfg["lanes"]}
     if len(durations) == 1 and None not in durations:
         attrs["stream_duration_s"] = float(durations.pop())

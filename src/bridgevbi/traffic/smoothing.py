@@ -1,4 +1,4 @@
-r"""Smooth front-axle trajectories from cellular-automaton traffic, and engine vehicles.
+r"""Smooth front-axle trajectories from cellular-automaton traffic.
 
 Why
 ---
@@ -82,22 +82,7 @@ smoothed vehicles keep the automaton's mean speed to within 2 % and lag it by 20
 average (a few hundred metres at worst for a vehicle held up behind one the automaton
 lets it pass, whose lane change had to wait).
 
-Engine vehicles (:func:`trajectories_to_vehicles`)
---------------------------------------------------
-A lap :math:`k` of a vehicle whose smoothed front has travelled :math:`x` along the ring of
-length :math:`L_\mathrm{ring}` is at the road coordinate :math:`s = x - kL_\mathrm{ring}`
-(0 at the start of the first approach, increasing in the direction of travel).  With the
-approach length :math:`a` (default :math:`(L_\mathrm{ring} - (x_e - x_s))/2` for a deck
-from :math:`x_s` to :math:`x_e`) the deck coordinate of the front axle is
-
-* direction +1: :math:`x = x_s - a + s`,
-* direction −1: :math:`x = x_e + a - s` (the deck coordinate decreases).
-
-Every lap of the smoothed ring, from ``run_in`` before the road start to ``run_out`` after
-its end, is one engine vehicle.  The engine lane comes from ``direction_layout`` (default:
-direction +1 on lanes 0 … n−1, direction −1 on n … 2n−1) applied to the smoothed lane in
-which the front reaches the deck: the engine keeps one wheel path per vehicle, so a lane
-change on the deck is not represented.
+The smoothed trajectories become engine vehicles in :mod:`bridgevbi.traffic.vehicles`.
 
 Sources
 -------
@@ -109,14 +94,26 @@ uses).
 from __future__ import annotations
 
 import math
+from typing import TypedDict, cast
 
 import numba
 import numpy as np
 import pandas as pd
 
 from bridgevbi.errors import ScenarioError
+from bridgevbi.validate import number
 
-_JIT = dict(cache=True, nogil=True, fastmath=False)
+
+class _JitOptions(TypedDict):
+    """The options of every kernel's ``numba.njit`` (typed, so that mypy checks them
+    against numba's signature of ``njit``)."""
+
+    cache: bool
+    nogil: bool
+    fastmath: bool
+
+
+_JIT: _JitOptions = {"cache": True, "nogil": True, "fastmath": False}
 
 
 #: Relative overshoot of PCHIP's acceleration that the speed-dependent limits allow for.
@@ -183,14 +180,13 @@ def _feasible(j, x, v, a_prev, upper, upper_suffix_min, h, dec, jerk, tol, margi
         x, v, a_prev = _braking_step(x, v, a_prev, h, dec, jerk, tol)
         k += 1
         if k >= n:
-            return True              # no bound is known beyond the grid
+            return True  # no bound is known beyond the grid
         if x > upper[k] - margin:
             return False
 
 
 @numba.njit(**_JIT)
-def _track(target, target_speed, target_acc, upper, x0, v0, h, acc, dec, jerk, omega, tol,
-           margin):
+def _track(target, target_speed, target_acc, upper, x0, v0, h, acc, dec, jerk, omega, tol, margin):
     n = target.size
     x = np.empty(n)
     v = np.empty(n)
@@ -225,7 +221,7 @@ def _track(target, target_speed, target_acc, upper, x0, v0, h, acc, dec, jerk, o
         hi = a_prev + jerk * h
         top = _pchip_limit(vj, acc, h, jerk, tol)
         if top < 0.3 * jerk * h:
-            top = 0.3 * jerk * h           # lets a vehicle at rest start
+            top = 0.3 * jerk * h  # lets a vehicle at rest start
         if hi > top:
             hi = top
         if hi < lo:
@@ -235,13 +231,35 @@ def _track(target, target_speed, target_acc, upper, x0, v0, h, acc, dec, jerk, o
             a = hi
         if a < lo:
             a = lo
-        if not _feasible(j + 1, xj + vj * h + 0.5 * a * h * h, max(vj + a * h, 0.0), a,
-                         upper, suffix, h, dec, jerk, tol, margin):
+        if not _feasible(
+            j + 1,
+            xj + vj * h + 0.5 * a * h * h,
+            max(vj + a * h, 0.0),
+            a,
+            upper,
+            suffix,
+            h,
+            dec,
+            jerk,
+            tol,
+            margin,
+        ):
             b_lo, b_hi = lo, a
             for _ in range(24):
                 mid = 0.5 * (b_lo + b_hi)
-                if _feasible(j + 1, xj + vj * h + 0.5 * mid * h * h, max(vj + mid * h, 0.0),
-                             mid, upper, suffix, h, dec, jerk, tol, margin):
+                if _feasible(
+                    j + 1,
+                    xj + vj * h + 0.5 * mid * h * h,
+                    max(vj + mid * h, 0.0),
+                    mid,
+                    upper,
+                    suffix,
+                    h,
+                    dec,
+                    jerk,
+                    tol,
+                    margin,
+                ):
                     b_lo = mid
                 else:
                     b_hi = mid
@@ -271,8 +289,7 @@ def _braking_curve(x, v, a_prev, h, dec, jerk, tol, out):
 
 
 @numba.njit(**_JIT)
-def _safe(g, m0, x, v, a_prev, own, own_min, lead_curve, lead_shift, has_leader, h, dec, jerk,
-          tol, margin):
+def _safe(g, m0, x, v, a_prev, own, own_min, lead_curve, lead_shift, has_leader, h, dec, jerk, tol, margin):
     """Whether the hardest braking from (x, v) at grid point g stays below both bounds.
 
     own, own_min: the vehicle's own bound and its suffix minimum on the grid; lead_curve:
@@ -284,7 +301,7 @@ def _safe(g, m0, x, v, a_prev, own, own_min, lead_curve, lead_shift, has_leader,
     m = m0
     while True:
         if g >= n:
-            return True                  # nothing is known beyond the grid
+            return True  # nothing is known beyond the grid
         b = own[g]
         if has_leader:
             lb = lead_curve[m if m < last else last] + lead_shift
@@ -333,7 +350,7 @@ def _ahead(i, x, order, start, lane_k, L):
         q = order[p]
         if q == i:
             continue
-        d = (x[q] - x[i]) - math.floor((x[q] - x[i]) / L) * L      # in [0, L)
+        d = (x[q] - x[i]) - math.floor((x[q] - x[i]) / L) * L  # in [0, L)
         if d < da:
             best_a, da = q, d
         dbk = L - d if d > 0.0 else 0.0
@@ -343,8 +360,26 @@ def _ahead(i, x, order, start, lane_k, L):
 
 
 @numba.njit(**_JIT)
-def _ring(ref, ref_speed, own, own_min, ca_lane, back, n_lanes, L, h, acc, dec, jerk, omega,
-          tol, margin, clearance, time_gap, horizon):
+def _ring(
+    ref,
+    ref_speed,
+    own,
+    own_min,
+    ca_lane,
+    back,
+    n_lanes,
+    L,
+    h,
+    acc,
+    dec,
+    jerk,
+    omega,
+    tol,
+    margin,
+    clearance,
+    time_gap,
+    horizon,
+):
     """Move all vehicles together (see smooth_lane); ref, ref_speed, ca_lane are
     (grid, vehicle), own and own_min (vehicle, grid)."""
     n_g, n = ref.shape
@@ -360,9 +395,9 @@ def _ring(ref, ref_speed, own, own_min, ca_lane, back, n_lanes, L, h, acc, dec, 
     ln = ca_lane[0].copy()
     leader = np.full(n, -1, np.int64)
     shift = np.zeros(n)
-    stats = np.zeros(3, np.int64)       # lane changes made, steps a change waited, starts slowed
+    stats = np.zeros(3, np.int64)  # lane changes made, steps a change waited, starts slowed
 
-    for sweep in range(n + 2):
+    for _sweep in range(n + 2):
         # the start: slow down (then move back) vehicles that could not stop behind their leader
         order, start = _neighbours(xs, ln, n_lanes, L)
         for i in range(n):
@@ -371,16 +406,61 @@ def _ring(ref, ref_speed, own, own_min, ca_lane, back, n_lanes, L, h, acc, dec, 
         for i in range(n):
             q, d, _, _ = _ahead(i, xs, order, start, ln[i], L)
             sh = xs[i] + d - xs[q] - back[q] if q >= 0 else 0.0
-            if _safe(0, 0, xs[i], vs[i], ap[i], own[i], own_min[i], curve[max(q, 0)], sh,
-                     q >= 0, h, dec, jerk, tol, margin):
+            if _safe(
+                0,
+                0,
+                xs[i],
+                vs[i],
+                ap[i],
+                own[i],
+                own_min[i],
+                curve[max(q, 0)],
+                sh,
+                q >= 0,
+                h,
+                dec,
+                jerk,
+                tol,
+                margin,
+            ):
                 continue
             lo, hi = 0.0, vs[i]
-            if _safe(0, 0, xs[i], 0.0, 0.0, own[i], own_min[i], curve[max(q, 0)], sh,
-                     q >= 0, h, dec, jerk, tol, margin):
+            if _safe(
+                0,
+                0,
+                xs[i],
+                0.0,
+                0.0,
+                own[i],
+                own_min[i],
+                curve[max(q, 0)],
+                sh,
+                q >= 0,
+                h,
+                dec,
+                jerk,
+                tol,
+                margin,
+            ):
                 for _ in range(50):
                     mid = 0.5 * (lo + hi)
-                    if _safe(0, 0, xs[i], mid, 0.0, own[i], own_min[i], curve[max(q, 0)],
-                             sh, q >= 0, h, dec, jerk, tol, margin):
+                    if _safe(
+                        0,
+                        0,
+                        xs[i],
+                        mid,
+                        0.0,
+                        own[i],
+                        own_min[i],
+                        curve[max(q, 0)],
+                        sh,
+                        q >= 0,
+                        h,
+                        dec,
+                        jerk,
+                        tol,
+                        margin,
+                    ):
                         lo = mid
                     else:
                         hi = mid
@@ -388,7 +468,7 @@ def _ring(ref, ref_speed, own, own_min, ca_lane, back, n_lanes, L, h, acc, dec, 
             else:
                 vs[i] = 0.0
                 lim = own_min[i, 0]
-                if q >= 0 and curve[q, 0] + sh < lim:      # the leader's curve is lowest now
+                if q >= 0 and curve[q, 0] + sh < lim:  # the leader's curve is lowest now
                     lim = curve[q, 0] + sh
                 xs[i] = min(xs[i], lim - 2.0 * margin)
             stats[2] += 1
@@ -413,12 +493,28 @@ def _ring(ref, ref_speed, own, own_min, ca_lane, back, n_lanes, L, h, acc, dec, 
                     lc = np.empty(horizon + 1)
                     _braking_curve(xs[qa], vs[qa], ap[qa], h, dec, jerk, tol, lc)
                     sh = xs[i] + da - xs[qa] - back[qa]
-                    ok = _safe(j, 0, xs[i], vs[i], ap[i], own[i], own_min[i], lc, sh, True,
-                               h, dec, jerk, tol, margin)
+                    ok = _safe(
+                        j, 0, xs[i], vs[i], ap[i], own[i], own_min[i], lc, sh, True, h, dec, jerk, tol, margin
+                    )
                 if ok and qb >= 0:
                     sh = xs[qb] + db - xs[i] - back[i]
-                    ok = _safe(j, 0, xs[qb], vs[qb], ap[qb], own[qb], own_min[qb], tmp, sh,
-                               True, h, dec, jerk, tol, margin)
+                    ok = _safe(
+                        j,
+                        0,
+                        xs[qb],
+                        vs[qb],
+                        ap[qb],
+                        own[qb],
+                        own_min[qb],
+                        tmp,
+                        sh,
+                        True,
+                        h,
+                        dec,
+                        jerk,
+                        tol,
+                        margin,
+                    )
                 if ok:
                     ln[i] = tgt
                     stats[0] += 1
@@ -438,7 +534,7 @@ def _ring(ref, ref_speed, own, own_min, ca_lane, back, n_lanes, L, h, acc, dec, 
             v[j, i] = vs[i]
             lane[j, i] = ln[i]
             if leader[i] >= 0:
-                gap[j, i] = xs[leader[i]] + shift[i] - xs[i]     # distance to the bound
+                gap[j, i] = xs[leader[i]] + shift[i] - xs[i]  # distance to the bound
         if j == n_g - 1:
             break
         # ---- accelerations (parallel: every check uses the states at t_j) ----
@@ -463,14 +559,43 @@ def _ring(ref, ref_speed, own, own_min, ca_lane, back, n_lanes, L, h, acc, dec, 
                 hi = lo
             ai = min(max(want, lo), hi)
             lc = curve[max(q, 0)]
-            if not _safe(j + 1, 1, xi + vi * h + 0.5 * ai * h * h, max(vi + ai * h, 0.0), ai,
-                         own[i], own_min[i], lc, shift[i], q >= 0, h, dec, jerk, tol, margin):
+            if not _safe(
+                j + 1,
+                1,
+                xi + vi * h + 0.5 * ai * h * h,
+                max(vi + ai * h, 0.0),
+                ai,
+                own[i],
+                own_min[i],
+                lc,
+                shift[i],
+                q >= 0,
+                h,
+                dec,
+                jerk,
+                tol,
+                margin,
+            ):
                 b_lo, b_hi = lo, ai
                 for _ in range(24):
                     mid = 0.5 * (b_lo + b_hi)
-                    if _safe(j + 1, 1, xi + vi * h + 0.5 * mid * h * h, max(vi + mid * h, 0.0),
-                             mid, own[i], own_min[i], lc, shift[i], q >= 0, h, dec, jerk,
-                             tol, margin):
+                    if _safe(
+                        j + 1,
+                        1,
+                        xi + vi * h + 0.5 * mid * h * h,
+                        max(vi + mid * h, 0.0),
+                        mid,
+                        own[i],
+                        own_min[i],
+                        lc,
+                        shift[i],
+                        q >= 0,
+                        h,
+                        dec,
+                        jerk,
+                        tol,
+                        margin,
+                    ):
                         b_lo = mid
                     else:
                         b_hi = mid
@@ -494,7 +619,7 @@ TARGET_CLEARANCE = 0.1
 def output_grid(time, dt_out: float) -> np.ndarray:
     """The output times t_0 + j dt_out ≤ t_last [s] of :func:`smooth_trajectory`."""
     time = np.asarray(time, dtype=float)
-    n = int(math.floor((time[-1] - time[0]) / dt_out + 1e-9)) + 1
+    n = math.floor((time[-1] - time[0]) / dt_out + 1e-9) + 1
     return time[0] + dt_out * np.arange(n)
 
 
@@ -506,16 +631,19 @@ def _reference(time, position, grid):
 
 
 def _check_limits(max_acceleration, max_deceleration, dt_out, max_jerk, tracking_frequency=1.0):
-    for key, val in (("max_acceleration", max_acceleration), ("max_deceleration", max_deceleration),
-                     ("dt_out", dt_out), ("max_jerk", max_jerk),
-                     ("tracking_frequency", tracking_frequency)):
-        if isinstance(val, bool) or not isinstance(val, (int, float, np.floating, np.integer)) \
-                or not np.isfinite(val) or val <= 0:
-            raise ScenarioError(key, f"expected a finite number > 0, got {val!r}")
+    for key, val, unit in (
+        ("max_acceleration", max_acceleration, "m/s^2"),
+        ("max_deceleration", max_deceleration, "m/s^2"),
+        ("dt_out", dt_out, "s"),
+        ("max_jerk", max_jerk, "m/s^3"),
+        ("tracking_frequency", tracking_frequency, "rad/s"),
+    ):
+        number(val, key, unit, positive=True)
     for key, val in (("max_acceleration", max_acceleration), ("max_deceleration", max_deceleration)):
         if max_jerk * dt_out >= val:
-            raise ScenarioError("dt_out", f"max_jerk * dt_out must be below {key} "
-                                          f"({max_jerk} * {dt_out} >= {val}) [m/s^2]")
+            raise ScenarioError(
+                "dt_out", f"max_jerk * dt_out must be below {key} ({max_jerk} * {dt_out} >= {val}) [m/s^2]"
+            )
 
 
 def _check_trajectory(time, position):
@@ -531,8 +659,9 @@ def _check_trajectory(time, position):
     if np.any(np.diff(t) <= 0):
         raise ScenarioError("trajectory.time", "must be strictly increasing [s]")
     if np.any(np.diff(s) < 0):
-        raise ScenarioError("trajectory.position", "must be non-decreasing [m] (distance along the "
-                                                   "direction of travel)")
+        raise ScenarioError(
+            "trajectory.position", "must be non-decreasing [m] (distance along the direction of travel)"
+        )
     return t, s
 
 
@@ -547,18 +676,36 @@ def _run(grid, ref, ref_speed, lead, bound, bound_speed, bound_acc, acc, dec, je
     scale = float(np.abs(upper[np.isfinite(upper)]).max(initial=1.0))
     margin = dec * h * h / 8.0 + 1e-12 * scale
     x0 = min(ref[0], upper[0]) - margin
-    return _track(np.ascontiguousarray(target, dtype=float),
-                  np.ascontiguousarray(target_speed, dtype=float),
-                  np.ascontiguousarray(target_acc, dtype=float),
-                  np.ascontiguousarray(upper, dtype=float), float(x0),
-                  float(max(ref_speed[0], 0.0)), float(h), float(acc), float(dec), float(jerk),
-                  float(omega), PCHIP_TOLERANCE, float(margin))
+    return _track(
+        np.ascontiguousarray(target, dtype=float),
+        np.ascontiguousarray(target_speed, dtype=float),
+        np.ascontiguousarray(target_acc, dtype=float),
+        np.ascontiguousarray(upper, dtype=float),
+        float(x0),
+        float(max(ref_speed[0], 0.0)),
+        float(h),
+        float(acc),
+        float(dec),
+        float(jerk),
+        float(omega),
+        PCHIP_TOLERANCE,
+        float(margin),
+    )
 
 
-def smooth_trajectory(time, position, max_acceleration: float = 3.0,
-                      max_deceleration: float = 6.0, dt_out: float = 0.1, *,
-                      max_jerk: float = 3.0, max_lead: float = 0.0, upper=None,
-                      tracking_frequency: float = 1.0, return_speed: bool = False):
+def smooth_trajectory(
+    time,
+    position,
+    max_acceleration: float = 3.0,
+    max_deceleration: float = 6.0,
+    dt_out: float = 0.1,
+    *,
+    max_jerk: float = 3.0,
+    max_lead: float = 0.0,
+    upper=None,
+    tracking_frequency: float = 1.0,
+    return_speed: bool = False,
+):
     """Smooth front-axle trajectory following a cellular-automaton trajectory.
 
     Parameters
@@ -615,8 +762,20 @@ def smooth_trajectory(time, position, max_acceleration: float = 3.0,
         fin = np.where(np.isfinite(bound), bound, 0.0)
         bound_speed = np.gradient(fin, dt_out) if grid.size > 1 else np.zeros(1)
         bound_acc = np.gradient(bound_speed, dt_out) if grid.size > 1 else np.zeros(1)
-    x, v, a = _run(grid, ref, ref_speed, float(max_lead), bound, bound_speed, bound_acc,
-                   max_acceleration, max_deceleration, max_jerk, tracking_frequency, dt_out)
+    x, v, a = _run(
+        grid,
+        ref,
+        ref_speed,
+        float(max_lead),
+        bound,
+        bound_speed,
+        bound_acc,
+        max_acceleration,
+        max_deceleration,
+        max_jerk,
+        tracking_frequency,
+        dt_out,
+    )
     return (grid, x, v, a) if return_speed else (grid, x)
 
 
@@ -646,11 +805,15 @@ def _lengths(trajectories, first, vehicle_length):
         cells = trajectories.attrs.get("class_cells")
         dx = trajectories.attrs.get("cell_length")
         if cells is None or dx is None or "class" not in first:
-            raise ScenarioError("vehicle_length", "give the vehicle lengths [m] (one number, or by class "
-                                                  "or vehicle_id), or trajectories from simulate_automaton")
+            raise ScenarioError(
+                "vehicle_length",
+                "give the vehicle lengths [m] (one number, or by class "
+                "or vehicle_id), or trajectories from simulate_automaton",
+            )
         vehicle_length = {k: c * dx for k, c in cells.items()}
     if np.isscalar(vehicle_length):
-        out = np.full(len(first), float(vehicle_length))
+        # a scalar here is a number of metres (np.isscalar's guard also admits str and complex)
+        out = np.full(len(first), float(cast(float, vehicle_length)))
     else:
         by_class = "class" in first and set(map(str, first["class"])) <= set(map(str, vehicle_length))
         keys = first["class"].astype(str) if by_class else first["vehicle_id"]
@@ -667,15 +830,27 @@ def _road_length(trajectories, road_length):
     if road_length is None:
         road_length = trajectories.attrs.get("road_length")
     if road_length is None or not np.isfinite(road_length) or road_length <= 0:
-        raise ScenarioError("road_length", "give the ring length [m] (or trajectories from simulate_automaton)")
+        raise ScenarioError(
+            "road_length", "give the ring length [m] (or trajectories from simulate_automaton)"
+        )
     return float(road_length)
 
 
-def smooth_lane(trajectories: pd.DataFrame, max_acceleration: float = 3.0,
-                max_deceleration: float = 6.0, dt_out: float = 0.1, *, road_length=None,
-                vehicle_length=None, min_gap: float = 0.0, max_lead: float = 0.0,
-                max_jerk: float = 3.0, tracking_frequency: float = 1.0,
-                time_gap: float = 1.0, horizon: float = 20.0) -> pd.DataFrame:
+def smooth_lane(
+    trajectories: pd.DataFrame,
+    max_acceleration: float = 3.0,
+    max_deceleration: float = 6.0,
+    dt_out: float = 0.1,
+    *,
+    road_length=None,
+    vehicle_length=None,
+    min_gap: float = 0.0,
+    max_lead: float = 0.0,
+    max_jerk: float = 3.0,
+    tracking_frequency: float = 1.0,
+    time_gap: float = 1.0,
+    horizon: float = 20.0,
+) -> pd.DataFrame:
     """Smooth all vehicles of one direction together, so that no two in a lane overlap.
 
     Parameters
@@ -729,8 +904,12 @@ def smooth_lane(trajectories: pd.DataFrame, max_acceleration: float = 3.0,
     not stop behind their leader are slowed down.
     """
     _check_limits(max_acceleration, max_deceleration, dt_out, max_jerk, tracking_frequency)
-    for key, val in (("min_gap", min_gap), ("max_lead", max_lead), ("horizon", horizon),
-                     ("time_gap", time_gap)):
+    for key, val in (
+        ("min_gap", min_gap),
+        ("max_lead", max_lead),
+        ("horizon", horizon),
+        ("time_gap", time_gap),
+    ):
         if not np.isfinite(val) or val < 0:
             raise ScenarioError(key, f"expected a finite number >= 0, got {val!r}")
     times, ids, pos, lane, first = _pivot(trajectories)
@@ -748,21 +927,37 @@ def smooth_lane(trajectories: pd.DataFrame, max_acceleration: float = 3.0,
     own_min = np.minimum.accumulate(own[::-1], axis=0)[::-1].copy()
     ca_lane = np.ascontiguousarray(lane[step])
     back = length + float(min_gap)
-    margin = max_deceleration * dt_out ** 2 / 8.0 + 1e-12 * max(1.0, float(np.abs(own).max()))
+    margin = max_deceleration * dt_out**2 / 8.0 + 1e-12 * max(1.0, float(np.abs(own).max()))
     x, v, a, sm_lane, to_bound, stats = _ring(
-        np.ascontiguousarray(ref), np.ascontiguousarray(ref_speed), np.ascontiguousarray(own.T),
-        np.ascontiguousarray(own_min.T), ca_lane, back, n_lanes, L, float(dt_out),
-        float(max_acceleration), float(max_deceleration), float(max_jerk),
-        float(tracking_frequency), PCHIP_TOLERANCE, float(margin), TARGET_CLEARANCE,
-        float(time_gap), int(math.ceil(horizon / dt_out)))
+        np.ascontiguousarray(ref),
+        np.ascontiguousarray(ref_speed),
+        np.ascontiguousarray(own.T),
+        np.ascontiguousarray(own_min.T),
+        ca_lane,
+        back,
+        n_lanes,
+        L,
+        float(dt_out),
+        float(max_acceleration),
+        float(max_deceleration),
+        float(max_jerk),
+        float(tracking_frequency),
+        PCHIP_TOLERANCE,
+        float(margin),
+        TARGET_CLEARANCE,
+        float(time_gap),
+        math.ceil(horizon / dt_out),
+    )
     gap = to_bound + min_gap
     if np.nanmin(gap, initial=np.inf) < min_gap - 1e-6:
         raise RuntimeError(f"smooth_lane: clear gap {np.nanmin(gap):.3g} m < min_gap")  # never expected
     n_g = grid.size
-    out = pd.DataFrame({
-        "time_s": np.tile(grid, n_v),
-        "vehicle_id": np.repeat(ids, n_g),
-    })
+    out = pd.DataFrame(
+        {
+            "time_s": np.tile(grid, n_v),
+            "vehicle_id": np.repeat(ids, n_g),
+        }
+    )
     if "direction" in first:
         out["direction"] = np.repeat(first["direction"].to_numpy(), n_g)
     out["lane"] = sm_lane.T.ravel()
@@ -777,9 +972,14 @@ def smooth_lane(trajectories: pd.DataFrame, max_acceleration: float = 3.0,
             out["class"] = pd.Categorical(out["class"], categories=first["class"].cat.categories)
     lag = ref - x
     out.attrs.update(trajectories.attrs)
-    out.attrs.update(lane_changes=int(stats[0]), lane_change_waits=int(stats[1]),
-                     slowed_at_start=int(stats[2]),
-                     min_clear_gap_m=float(np.nanmin(gap, initial=np.inf)),
-                     mean_lag_m=float(lag.mean()), max_lag_m=float(lag.max()),
-                     dt_out=float(dt_out), road_length=L)
+    out.attrs.update(
+        lane_changes=int(stats[0]),
+        lane_change_waits=int(stats[1]),
+        slowed_at_start=int(stats[2]),
+        min_clear_gap_m=float(np.nanmin(gap, initial=np.inf)),
+        mean_lag_m=float(lag.mean()),
+        max_lag_m=float(lag.max()),
+        dt_out=float(dt_out),
+        road_length=L,
+    )
     return out

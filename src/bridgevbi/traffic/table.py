@@ -54,22 +54,51 @@ from bridgevbi.io import write_atomic
 from bridgevbi.vehicles.database import load_vehicle_database
 
 #: The columns of a traffic table, in order.
-COLUMNS = ("vehicle_id", "lane", "direction", "model", "gross_weight_kN", "axle_loads_kN",
-           "axle_spacings_m", "speed_mps", "entry_time_s", "position_m")
+COLUMNS = (
+    "vehicle_id",
+    "lane",
+    "direction",
+    "model",
+    "gross_weight_kN",
+    "axle_loads_kN",
+    "axle_spacings_m",
+    "speed_mps",
+    "entry_time_s",
+    "position_m",
+)
 
 
 #: Unit of each column.
-UNITS = {"vehicle_id": "-", "lane": "-", "direction": "+1 towards +x, -1 towards -x",
-         "model": "vehicle database id", "gross_weight_kN": "kN", "axle_loads_kN": "kN",
-         "axle_spacings_m": "m", "speed_mps": "m/s", "entry_time_s": "s", "position_m": "m",
-         "event_id": "-", "stream_entry_time_s": "s",
-         "loaded_fraction": "1 (gross weight / legal weight of the class)",
-         "spacing_misfit_m": "m (RMS of measured minus model axle spacings)"}
+UNITS = {
+    "vehicle_id": "-",
+    "lane": "-",
+    "direction": "+1 towards +x, -1 towards -x",
+    "model": "vehicle database id",
+    "gross_weight_kN": "kN",
+    "axle_loads_kN": "kN",
+    "axle_spacings_m": "m",
+    "speed_mps": "m/s",
+    "entry_time_s": "s",
+    "position_m": "m",
+    "event_id": "-",
+    "stream_entry_time_s": "s",
+    "loaded_fraction": "1 (gross weight / legal weight of the class)",
+    "spacing_misfit_m": "m (RMS of measured minus model axle spacings)",
+}
 
 
-_DTYPES = {"vehicle_id": "int64", "lane": "int64", "direction": "int64", "model": "str",
-           "gross_weight_kN": "float64", "axle_loads_kN": "list", "axle_spacings_m": "list",
-           "speed_mps": "float64", "entry_time_s": "float64", "position_m": "float64"}
+_DTYPES = {
+    "vehicle_id": "int64",
+    "lane": "int64",
+    "direction": "int64",
+    "model": "str",
+    "gross_weight_kN": "float64",
+    "axle_loads_kN": "list",
+    "axle_spacings_m": "list",
+    "speed_mps": "float64",
+    "entry_time_s": "float64",
+    "position_m": "float64",
+}
 
 
 _FORMAT = "bridgevbi.traffic_table"
@@ -141,6 +170,7 @@ def validate_table(table, key: str = "table") -> pd.DataFrame:
     if table["vehicle_id"].duplicated().any():
         dup = table["vehicle_id"][table["vehicle_id"].duplicated()].iloc[0]
         raise ScenarioError(f"{key}.vehicle_id", f"duplicate vehicle_id {dup}; expected unique ids")
+
     def first_bad(mask, column, message):
         bad = np.nonzero(mask)[0]
         if bad.size:
@@ -173,12 +203,15 @@ def validate_table(table, key: str = "table") -> pd.DataFrame:
         except (TypeError, ValueError):
             ok = False
         if not ok:
-            raise ScenarioError(f"{k}.axle_spacings_m",
-                                f"expected {len(loads) - 1} positive spacings [m] (one fewer than the axles)")
+            raise ScenarioError(
+                f"{k}.axle_spacings_m",
+                f"expected {len(loads) - 1} positive spacings [m] (one fewer than the axles)",
+            )
         total = math.fsum(loads)
         if not abs(gross[i] - total) <= 1e-9 * max(gross[i], 1.0):
-            raise ScenarioError(f"{k}.gross_weight_kN",
-                                f"expected the sum of the axle loads {total!r} kN, got {gross[i]!r}")
+            raise ScenarioError(
+                f"{k}.gross_weight_kN", f"expected the sum of the axle loads {total!r} kN, got {gross[i]!r}"
+            )
     return table
 
 
@@ -188,8 +221,14 @@ def _metadata(df: pd.DataFrame) -> dict:
         attrs = json.loads(json.dumps(df.attrs))
     except (TypeError, ValueError):
         raise ScenarioError("table.attrs", "expected JSON-serialisable metadata") from None
-    return {"format": _FORMAT, "version": 1, "columns": list(df.columns), "dtypes": kinds,
-            "units": {c: UNITS[c] for c in df.columns if c in UNITS}, "attrs": attrs}
+    return {
+        "format": _FORMAT,
+        "version": 1,
+        "columns": list(df.columns),
+        "dtypes": kinds,
+        "units": {c: UNITS[c] for c in df.columns if c in UNITS},
+        "attrs": attrs,
+    }
 
 
 def _atomic(path, write) -> Path:
@@ -213,8 +252,13 @@ def write_frame(df: pd.DataFrame, path, format: str | None = None) -> Path:
         import pyarrow as pa
         import pyarrow.parquet as pq
 
-        arrow_type = {"int64": pa.int64(), "float64": pa.float64(), "bool": pa.bool_(),
-                      "str": pa.string(), "list": pa.list_(pa.float64())}
+        arrow_type = {
+            "int64": pa.int64(),
+            "float64": pa.float64(),
+            "bool": pa.bool_(),
+            "str": pa.string(),
+            "list": pa.list_(pa.float64()),
+        }
         fields, arrays = [], []
         for c in df.columns:
             kind = meta["dtypes"][c]
@@ -285,8 +329,11 @@ def read_frame(path) -> pd.DataFrame:
             kind = kinds.get(c) or _DTYPES.get(c)
             col = table.column(c)
             if kind is None:
-                kind = "list" if str(col.type).startswith(("list", "large_list")) else \
-                    ("str" if str(col.type) in ("string", "large_string") else None)
+                kind = (
+                    "list"
+                    if str(col.type).startswith(("list", "large_list"))
+                    else ("str" if str(col.type) in ("string", "large_string") else None)
+                )
             values = col.to_pylist() if kind in ("list", "str") or kind is None else col.to_numpy()
             data[c] = _series(values, kind, c) if kind else pd.Series(values, name=c)
         df = pd.DataFrame(data)
@@ -295,7 +342,7 @@ def read_frame(path) -> pd.DataFrame:
             first = fh.readline()
             meta = {}
             if first.startswith("# bridgevbi:"):
-                meta = json.loads(first[len("# bridgevbi:"):])
+                meta = json.loads(first[len("# bridgevbi:") :])
             else:
                 fh.seek(0)
             reader = csv.reader(fh)
@@ -303,11 +350,13 @@ def read_frame(path) -> pd.DataFrame:
             if header is None:
                 raise ScenarioError("table", f"{path}: empty CSV file")
             kinds = [meta.get("dtypes", {}).get(c) or _DTYPES.get(c, "str") for c in header]
-            cols = [[] for _ in header]
+            cols: list[list[object]] = [[] for _ in header]
             for row in reader:
                 if len(row) != len(header):
-                    raise ScenarioError("table", f"{path}, line {reader.line_num}: expected "
-                                                 f"{len(header)} fields, got {len(row)}")
+                    raise ScenarioError(
+                        "table",
+                        f"{path}, line {reader.line_num}: expected {len(header)} fields, got {len(row)}",
+                    )
                 for j, (text, kind) in enumerate(zip(row, kinds)):
                     cols[j].append(_parse_cell(text, kind, f"{path}, line {reader.line_num}, {header[j]}"))
         df = pd.DataFrame({c: _series(v, k, c) for c, v, k in zip(header, cols, kinds)})

@@ -1,15 +1,33 @@
-"""Engine scenario vehicles from traffic: table rows, or smoothed automaton trajectories.
+r"""Engine scenario vehicles from traffic: table rows, or smoothed automaton trajectories.
 
 :func:`table_to_vehicles` turns rows of a traffic table (:mod:`bridgevbi.traffic.table`)
 into scenario vehicles that reproduce the axle loads, spacings and gross weight exactly,
 moving at constant speed; :func:`trajectories_to_vehicles` turns cellular-automaton
 trajectories, smoothed by :mod:`bridgevbi.traffic.smoothing`, into vehicles whose position
 follows a ``trajectory`` of (time, x) samples.
+
+Automaton trajectories (:func:`trajectories_to_vehicles`)
+-------------------------------------------------------
+A lap :math:`k` of a vehicle whose smoothed front has travelled :math:`x` along the ring of
+length :math:`L_\mathrm{ring}` is at the road coordinate :math:`s = x - kL_\mathrm{ring}`
+(0 at the start of the first approach, increasing in the direction of travel).  With the
+approach length :math:`a` (default :math:`(L_\mathrm{ring} - (x_e - x_s))/2` for a deck
+from :math:`x_s` to :math:`x_e`) the deck coordinate of the front axle is
+
+* direction +1: :math:`x = x_s - a + s`,
+* direction −1: :math:`x = x_e + a - s` (the deck coordinate decreases).
+
+Every lap of the smoothed ring, from ``run_in`` before the road start to ``run_out`` after
+its end, is one engine vehicle.  The engine lane comes from ``direction_layout`` (default:
+direction +1 on lanes 0 … n−1, direction −1 on n … 2n−1) applied to the smoothed lane in
+which the front reaches the deck: the engine keeps one wheel path per vehicle, so a lane
+change on the deck is not represented.
 """
 
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -36,8 +54,10 @@ def representable(entry: dict, axle_loads_N, axle_spacings_m) -> str | None:
     sprung = loads - GRAVITY * masses
     if np.any(sprung <= 0):
         i = int(np.argmax(sprung <= 0))
-        return f"axle {i + 1} load {loads[i] / 1e3:.3f} kN is below the axle's own weight " \
-               f"{GRAVITY * masses[i] / 1e3:.3f} kN"
+        return (
+            f"axle {i + 1} load {loads[i] / 1e3:.3f} kN is below the axle's own weight "
+            f"{GRAVITY * masses[i] / 1e3:.3f} kN"
+        )
     if entry["model"] == "tractor_semitrailer":
         nt = int(p["tractor_axles"])
         w0 = float(np.sum(p["axle_loads"]))
@@ -52,8 +72,8 @@ def representable(entry: dict, axle_loads_N, axle_spacings_m) -> str | None:
 def _kingpin(p: dict, spacings) -> float:
     """Kingpin [m behind the front axle] at the database's distance ahead of the last tractor axle."""
     nt = int(p["tractor_axles"])
-    lead = float(np.sum(p["axle_spacings"][:nt - 1])) - float(p["kingpin_position"])
-    return float(np.sum(spacings[:nt - 1])) - lead
+    lead = float(np.sum(p["axle_spacings"][: nt - 1])) - float(p["kingpin_position"])
+    return float(np.sum(spacings[: nt - 1])) - lead
 
 
 def vehicle_parameters(entry: dict, axle_loads_N, axle_spacings_m) -> dict:
@@ -67,7 +87,7 @@ def vehicle_parameters(entry: dict, axle_loads_N, axle_spacings_m) -> dict:
     p = entry["parameters"]
     loads = [float(v) for v in axle_loads_N]
     spac = [float(v) for v in axle_spacings_m]
-    out = {"axle_loads": loads, "axle_spacings": spac}
+    out: dict[str, Any] = {"axle_loads": loads, "axle_spacings": spac}
     scaled = scale_to_gross_weight(p, math.fsum(loads))
     for name in ("tractor_body_mass", "pitch_inertia", "tractor_pitch_inertia", "trailer_pitch_inertia"):
         if name in p and scaled[name] != p[name]:
@@ -101,8 +121,9 @@ def table_to_vehicles(table: pd.DataFrame, time_origin: float = 0.0, database=No
     out = []
     for i, row in enumerate(table[list(COLUMNS)].itertuples(index=False)):
         if row.model not in db:
-            raise ScenarioError(f"table[{i}].model", f"unknown database id {row.model!r}; "
-                                                     f"expected one of {sorted(db)}")
+            raise ScenarioError(
+                f"table[{i}].model", f"unknown database id {row.model!r}; expected one of {sorted(db)}"
+            )
         entry = db[row.model]
         if "axle_loads" not in entry["parameters"]:
             raise ScenarioError(f"table[{i}].model", f"{row.model} is not defined by axle loads")
@@ -110,11 +131,16 @@ def table_to_vehicles(table: pd.DataFrame, time_origin: float = 0.0, database=No
         why = representable(entry, loads, row.axle_spacings_m)
         if why:
             raise ScenarioError(f"table[{i}].axle_loads_kN", f"model {row.model} cannot carry them: {why}")
-        out.append({"model": row.model,
-                    "parameters": vehicle_parameters(entry, loads, row.axle_spacings_m),
-                    "speed": float(row.speed_mps),
-                    "position": float(row.position_m + row.direction * row.speed_mps * time_origin),
-                    "direction": int(row.direction), "lane": int(row.lane)})
+        out.append(
+            {
+                "model": row.model,
+                "parameters": vehicle_parameters(entry, loads, row.axle_spacings_m),
+                "speed": float(row.speed_mps),
+                "position": float(row.position_m + row.direction * row.speed_mps * time_origin),
+                "direction": int(row.direction),
+                "lane": int(row.lane),
+            }
+        )
     return out
 
 
@@ -122,7 +148,7 @@ def _laps(t, s, L, run_in, run_out):
     """(lap, slice) of every lap of one vehicle: samples with -run_in <= s - lap L <= L + run_out,
     widened by one sample each side."""
     out = []
-    for lap in range(int(math.floor((s[0] - L - run_out) / L)), int(math.floor((s[-1] + run_in) / L)) + 1):
+    for lap in range(math.floor((s[0] - L - run_out) / L), math.floor((s[-1] + run_in) / L) + 1):
         inside = np.nonzero((s - lap * L >= -run_in) & (s - lap * L <= L + run_out))[0]
         if inside.size:
             k0, k1 = max(inside[0] - 1, 0), min(inside[-1] + 1, s.size - 1)
@@ -131,10 +157,21 @@ def _laps(t, s, L, run_in, run_out):
     return out
 
 
-def trajectories_to_vehicles(trajectories: pd.DataFrame, classes_to_models, bridge_start: float,
-                             bridge_end: float, direction_layout=None, *, approach_length=None,
-                             road_length=None, window=None, run_in: float = 150.0,
-                             run_out: float = 30.0, smooth: bool = True, **smooth_options):
+def trajectories_to_vehicles(
+    trajectories: pd.DataFrame,
+    classes_to_models,
+    bridge_start: float,
+    bridge_end: float,
+    direction_layout=None,
+    *,
+    approach_length=None,
+    road_length=None,
+    window=None,
+    run_in: float = 150.0,
+    run_out: float = 30.0,
+    smooth: bool = True,
+    **smooth_options,
+):
     """Engine scenario vehicles, one per passage over the road, from automaton trajectories.
 
     Parameters
@@ -195,11 +232,14 @@ def trajectories_to_vehicles(trajectories: pd.DataFrame, classes_to_models, brid
     deck = x_e - x_s
     ap = (L - deck) / 2.0 if approach_length is None else float(approach_length)
     if not np.isfinite(ap) or ap < 0 or 2 * ap + deck > L * (1 + 1e-9):
-        raise ScenarioError("approach_length", f"approach + deck + approach must fit in the ring of "
-                                               f"{L} m (deck {deck} m, approach {ap} m)")
+        raise ScenarioError(
+            "approach_length",
+            f"approach + deck + approach must fit in the ring of {L} m (deck {deck} m, approach {ap} m)",
+        )
     if not isinstance(classes_to_models, dict):
-        raise ScenarioError("classes_to_models", "expected a mapping class -> database id or "
-                                                 "{model, parameters}")
+        raise ScenarioError(
+            "classes_to_models", "expected a mapping class -> database id or {model, parameters}"
+        )
     n_lanes = int(trajectories.attrs.get("lanes", int(trajectories["lane"].max()) + 1))
     if direction_layout is None:
         direction_layout = {1: list(range(n_lanes)), -1: list(range(n_lanes, 2 * n_lanes))}
@@ -240,30 +280,57 @@ def trajectories_to_vehicles(trajectories: pd.DataFrame, classes_to_models, brid
                 on = np.nonzero(s >= ap)[0]
                 ring_lane = int(lane_v[sl][on[0] if on.size else 0])
                 if not 0 <= ring_lane < len(layout):
-                    raise ScenarioError("direction_layout", f"direction {direction} has no engine "
-                                                            f"lane for automaton lane {ring_lane}")
+                    raise ScenarioError(
+                        "direction_layout",
+                        f"direction {direction} has no engine lane for automaton lane {ring_lane}",
+                    )
                 spec = classes_to_models.get(klass)
                 if isinstance(spec, str):
-                    veh = {"model": spec}
+                    veh: dict[str, Any] = {"model": spec}
                 elif isinstance(spec, dict) and isinstance(spec.get("model"), str):
                     veh = {"model": spec["model"]}
                     if spec.get("parameters"):
                         veh["parameters"] = dict(spec["parameters"])
                 else:
-                    raise ScenarioError(f"classes_to_models.{klass}",
-                                        f"no model for class {klass!r}; expected a database id or "
-                                        f"{{model: id, parameters: {{...}}}}")
+                    raise ScenarioError(
+                        f"classes_to_models.{klass}",
+                        f"no model for class {klass!r}; expected a database id or "
+                        f"{{model: id, parameters: {{...}}}}",
+                    )
                 deck_x = x_s - ap + s if direction == 1 else x_e + ap - s
-                veh.update(direction=direction, lane=int(layout[ring_lane]),
-                           trajectory={"time": (t - t0).tolist(), "position": deck_x.tolist()})
+                veh.update(
+                    direction=direction,
+                    lane=int(layout[ring_lane]),
+                    trajectory={"time": (t - t0).tolist(), "position": deck_x.tolist()},
+                )
                 vehicles.append(veh)
-                rows.append({"vehicle_id": int(vid), "lap": int(lap), "class": klass,
-                             "model": veh["model"], "direction": direction,
-                             "ring_lane": ring_lane, "lane": veh["lane"],
-                             "t_enter": _crossing(t - t0, s, ap),
-                             "t_leave": _crossing(t - t0, s, ap + deck)})
-    return vehicles, pd.DataFrame(rows, columns=["vehicle_id", "lap", "class", "model", "direction",
-                                                 "ring_lane", "lane", "t_enter", "t_leave"])
+                rows.append(
+                    {
+                        "vehicle_id": int(vid),
+                        "lap": int(lap),
+                        "class": klass,
+                        "model": veh["model"],
+                        "direction": direction,
+                        "ring_lane": ring_lane,
+                        "lane": veh["lane"],
+                        "t_enter": _crossing(t - t0, s, ap),
+                        "t_leave": _crossing(t - t0, s, ap + deck),
+                    }
+                )
+    return vehicles, pd.DataFrame(
+        rows,
+        columns=[
+            "vehicle_id",
+            "lap",
+            "class",
+            "model",
+            "direction",
+            "ring_lane",
+            "lane",
+            "t_enter",
+            "t_leave",
+        ],
+    )
 
 
 def _crossing(t, s, level):

@@ -49,6 +49,7 @@ import math
 import warnings
 from datetime import datetime
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -113,20 +114,34 @@ def _parse_row(rec: dict, speed_factor: float) -> dict:
     if len(loads) < 1:
         raise _Bad("axle_loads: expected at least one axle load [kN]")
     if len(spacings) != len(loads) - 1:
-        raise _Bad(f"axle_spacings: expected {len(loads) - 1} spacings for {len(loads)} axle loads, "
-                   f"got {len(spacings)}")
+        raise _Bad(
+            f"axle_spacings: expected {len(loads) - 1} spacings for {len(loads)} axle loads, "
+            f"got {len(spacings)}"
+        )
     if any(s > _MAX_SPACING for s in spacings):
-        raise _Bad(f"axle_spacings: {max(spacings)} m is not a plausible axle spacing "
-                   f"(> {_MAX_SPACING:g} m); expected metres")
-    return {"stamp": stamp, "lane": lane, "direction": direction, "speed": speed,
-            "spacings": spacings, "loads": loads}
+        raise _Bad(
+            f"axle_spacings: {max(spacings)} m is not a plausible axle spacing "
+            f"(> {_MAX_SPACING:g} m); expected metres"
+        )
+    return {
+        "stamp": stamp,
+        "lane": lane,
+        "direction": direction,
+        "speed": speed,
+        "spacings": spacings,
+        "loads": loads,
+    }
 
 
 def _in_weight_band(entry: dict, gross_kN: float) -> bool:
     """Whether a gross weight [kN] lies in the class's range (True without tare/legal data)."""
     if "tare_weight" not in entry or "legal_weight" not in entry:
         return True
-    return WEIGHT_BAND[0] * entry["tare_weight"] / 1e3 <= gross_kN <= WEIGHT_BAND[1] * entry["legal_weight"] / 1e3
+    return (
+        WEIGHT_BAND[0] * entry["tare_weight"] / 1e3
+        <= gross_kN
+        <= WEIGHT_BAND[1] * entry["legal_weight"] / 1e3
+    )
 
 
 def _nearest_model(spacings, loads_kN, candidates, db) -> tuple[str, float, bool]:
@@ -138,8 +153,10 @@ def _nearest_model(spacings, loads_kN, candidates, db) -> tuple[str, float, bool
         counts = sorted({len(db[m]["parameters"]["axle_loads"]) for m in candidates})
         raise _Bad(f"axle_loads: no database model with {n} axles (models have {counts})")
     s = np.asarray(spacings, float)
-    misfit = [float(np.sqrt(np.mean((s - np.asarray(db[m]["parameters"]["axle_spacings"])) ** 2)))
-              if n > 1 else 0.0 for m in same]
+    misfit = [
+        float(np.sqrt(np.mean((s - np.asarray(db[m]["parameters"]["axle_spacings"])) ** 2))) if n > 1 else 0.0
+        for m in same
+    ]
     gross = math.fsum(loads_kN)
     fits = [_in_weight_band(db[m], gross) for m in same]
     reasons, fallback = [], None
@@ -166,9 +183,16 @@ PLAUSIBLE_SPEED_MPS = 45.0
 PLAUSIBLE_AXLE_LOAD_KN = 300.0
 
 
-def read_wim_csv(path, bad_rows: str = "error", speed_unit: str = "m/s", bridge_length: float = 0.0,
-                 models=None, database=None, misfit_warning_m: float = DEFAULT_MISFIT_WARNING,
-                 skip_hint: str = "read_wim_csv(..., bad_rows='skip')"):
+def read_wim_csv(
+    path,
+    bad_rows: str = "error",
+    speed_unit: str = "m/s",
+    bridge_length: float = 0.0,
+    models=None,
+    database=None,
+    misfit_warning_m: float = DEFAULT_MISFIT_WARNING,
+    skip_hint: str = "read_wim_csv(..., bad_rows='skip')",
+):
     """Read a WIM-style CSV into a traffic table.
 
     Parameters
@@ -227,8 +251,10 @@ def read_wim_csv(path, bad_rows: str = "error", speed_unit: str = "m/s", bridge_
     candidates = list(models) if models is not None else [m for m in DEFAULT_MODELS if m in db]
     for m in candidates:
         if m not in db or "axle_loads" not in db[m]["parameters"]:
-            raise ScenarioError("models", f"{m!r} is not a database vehicle defined by axle loads; "
-                                          f"expected ids of {sorted(db)}")
+            raise ScenarioError(
+                "models",
+                f"{m!r} is not a database vehicle defined by axle loads; expected ids of {sorted(db)}",
+            )
     path = Path(path)
     if not path.is_file():
         raise ScenarioError("wim", f"file not found: {path}")
@@ -237,12 +263,15 @@ def read_wim_csv(path, bad_rows: str = "error", speed_unit: str = "m/s", bridge_
         path.read_bytes().decode("utf-8-sig")
     except UnicodeDecodeError as exc:
         raise ScenarioError(str(path), f"not UTF-8 text (byte {exc.start}); save the file as UTF-8") from None
-    good, bad = [], []
+    good: list[dict[str, Any]] = []
+    bad: list[dict[str, Any]] = []
     with open(path, newline="", encoding="utf-8-sig") as fh:
         reader = csv.reader(fh)
         header = next(reader, None)
         if header is None:
-            raise ScenarioError(str(path), "empty file; expected a header with columns " + ", ".join(REQUIRED))
+            raise ScenarioError(
+                str(path), "empty file; expected a header with columns " + ", ".join(REQUIRED)
+            )
         header = [h.strip() for h in header]
         missing = [c for c in REQUIRED if c not in header]
         if missing:
@@ -259,7 +288,8 @@ def read_wim_csv(path, bad_rows: str = "error", speed_unit: str = "m/s", bridge_
                     raise _Bad(f"expected {len(header)} fields, got {len(fields)}")
                 rec = _parse_row({c: fields[i] for c, i in col.items()}, _SPEED_FACTOR[speed_unit])
                 rec["model"], rec["misfit"], rec["weight_fits"] = _nearest_model(
-                    rec["spacings"], rec["loads"], candidates, db)
+                    rec["spacings"], rec["loads"], candidates, db
+                )
                 rec["line"] = line
                 good.append(rec)
             except _Bad as exc:
@@ -269,27 +299,37 @@ def read_wim_csv(path, bad_rows: str = "error", speed_unit: str = "m/s", bridge_
         kind = aware[0]
         for r, a in zip(list(good), aware):
             if a != kind:
-                bad.append({"line": r["line"], "message": "timestamp: mixes times with and without a UTC "
-                                                          "offset; give all rows the same form"})
+                bad.append(
+                    {
+                        "line": r["line"],
+                        "message": "timestamp: mixes times with and without a UTC "
+                        "offset; give all rows the same form",
+                    }
+                )
                 good.remove(r)
         bad.sort(key=lambda b: b["line"])
     if bad and bad_rows == "error":
         listed = "; ".join(f"line {b['line']}: {b['message']}" for b in bad[:_MAX_LISTED])
         more = f"; and {len(bad) - _MAX_LISTED} more" if len(bad) > _MAX_LISTED else ""
-        raise ScenarioError(str(path), f"{len(bad)} bad row(s): {listed}{more} "
-                                       f"({skip_hint} leaves them out)")
+        raise ScenarioError(str(path), f"{len(bad)} bad row(s): {listed}{more} ({skip_hint} leaves them out)")
     if not good:
         first = f" (first: line {bad[0]['line']}: {bad[0]['message']})" if bad else ""
         raise ScenarioError(str(path), f"no usable record: {n_rows} data row(s), all bad{first}")
     speeds = np.array([r["speed"] for r in good], dtype=float)
     if np.median(speeds) > PLAUSIBLE_SPEED_MPS:
-        warn_input(str(path), f"the median speed is {np.median(speeds):.4g} m/s "
-                              f"({3.6 * np.median(speeds):.4g} km/h), above {PLAUSIBLE_SPEED_MPS:g} m/s: the "
-                              f"speed column looks like km/h (speed unit {speed_unit})")
+        warn_input(
+            str(path),
+            f"the median speed is {np.median(speeds):.4g} m/s "
+            f"({3.6 * np.median(speeds):.4g} km/h), above {PLAUSIBLE_SPEED_MPS:g} m/s: the "
+            f"speed column looks like km/h (speed unit {speed_unit})",
+        )
     heavy = [r["line"] for r in good if max(r["loads"]) > PLAUSIBLE_AXLE_LOAD_KN]
     if heavy:
-        warn_input(str(path), f"{len(heavy)} record(s) have an axle load above {PLAUSIBLE_AXLE_LOAD_KN:g} kN "
-                              f"(first: line {heavy[0]}): axle loads are in kN (tonnes x 9.81)")
+        warn_input(
+            str(path),
+            f"{len(heavy)} record(s) have an axle load above {PLAUSIBLE_AXLE_LOAD_KN:g} kN "
+            f"(first: line {heavy[0]}): axle loads are in kN (tonnes x 9.81)",
+        )
     origin = min((r["stamp"] for r in good), default=None)
     t = np.array([(r["stamp"] - origin).total_seconds() for r in good], dtype=float)
     lanes = np.array([r["lane"] for r in good], dtype=int)
@@ -299,39 +339,73 @@ def read_wim_csv(path, bad_rows: str = "error", speed_unit: str = "m/s", bridge_
     v = np.array([r["speed"] for r in rows], dtype=float)
     d = np.array([r["direction"] for r in rows], dtype=int)
     cols = {
-        "vehicle_id": np.arange(len(rows)), "lane": lanes[order], "direction": d,
+        "vehicle_id": np.arange(len(rows)),
+        "lane": lanes[order],
+        "direction": d,
         "model": [r["model"] for r in rows],
         "gross_weight_kN": [math.fsum(r["loads"]) for r in rows],
-        "axle_loads_kN": [r["loads"] for r in rows], "axle_spacings_m": [r["spacings"] for r in rows],
-        "speed_mps": v, "entry_time_s": t,
+        "axle_loads_kN": [r["loads"] for r in rows],
+        "axle_spacings_m": [r["spacings"] for r in rows],
+        "speed_mps": v,
+        "entry_time_s": t,
         "position_m": np.where(d > 0, -v * t, bridge_length + v * t),
     }
     origin_text = origin.isoformat() if origin is not None else None
-    counts = {}
+    counts: dict[str, int] = {}
     for r in rows:
         counts[r["model"]] = counts.get(r["model"], 0) + 1
-    misfits = [{"line": r["line"], "model": r["model"], "misfit_m": r["misfit"]}
-               for r in rows if r["misfit"] > misfit_warning_m]
+    misfits = [
+        {"line": r["line"], "model": r["model"], "misfit_m": r["misfit"]}
+        for r in rows
+        if r["misfit"] > misfit_warning_m
+    ]
     outside = sorted(r["line"] for r in rows if not r["weight_fits"])
-    report = {"rows": n_rows, "vehicles": len(rows), "bad_rows": bad,
-              "skipped": len(bad) if bad_rows == "skip" else 0, "models": counts,
-              "spacing_misfit_m": [r["misfit"] for r in rows], "misfits": misfits,
-              "weight_outside_class": outside,
-              "ignored_columns": [h for h in header if h not in REQUIRED],
-              "time_origin": origin_text, "speed_unit": speed_unit}
+    report = {
+        "rows": n_rows,
+        "vehicles": len(rows),
+        "bad_rows": bad,
+        "skipped": len(bad) if bad_rows == "skip" else 0,
+        "models": counts,
+        "spacing_misfit_m": [r["misfit"] for r in rows],
+        "misfits": misfits,
+        "weight_outside_class": outside,
+        "ignored_columns": [h for h in header if h not in REQUIRED],
+        "time_origin": origin_text,
+        "speed_unit": speed_unit,
+    }
     if misfits:
         worst = max(misfits, key=lambda x: x["misfit_m"])
-        warnings.warn(f"{path}: {len(misfits)} record(s) fit their model's axle spacings worse than "
-                      f"{misfit_warning_m:g} m RMS (worst: line {worst['line']}, {worst['model']}, "
-                      f"{worst['misfit_m']:.2f} m); see report['misfits']", UserWarning, stacklevel=2)
-    summary = {"rows": n_rows, "vehicles": len(rows), "skipped": report["skipped"], "models": counts,
-               "misfit_warning_m": misfit_warning_m, "n_misfits": len(misfits),
-               "misfit_lines": [x["line"] for x in misfits][:_MAX_LISTED],
-               "n_weight_outside_class": len(outside),
-               "bad_lines": [b["line"] for b in bad][:_MAX_LISTED]}
+        warnings.warn(
+            f"{path}: {len(misfits)} record(s) fit their model's axle spacings worse than "
+            f"{misfit_warning_m:g} m RMS (worst: line {worst['line']}, {worst['model']}, "
+            f"{worst['misfit_m']:.2f} m); see report['misfits']",
+            UserWarning,
+            stacklevel=2,
+        )
+    summary = {
+        "rows": n_rows,
+        "vehicles": len(rows),
+        "skipped": report["skipped"],
+        "models": counts,
+        "misfit_warning_m": misfit_warning_m,
+        "n_misfits": len(misfits),
+        "misfit_lines": [x["line"] for x in misfits][:_MAX_LISTED],
+        "n_weight_outside_class": len(outside),
+        "bad_lines": [b["line"] for b in bad][:_MAX_LISTED],
+    }
     legal = np.array([legal_weight_kN(db[r["model"]]) for r in rows], dtype=float)
-    table = make_table(cols, attrs={"source": "wim", "file": str(path), "time_origin": origin_text,
-                                    "bridge_length_m": bridge_length, "wim_report": summary},
-                       extra={"loaded_fraction": ("float64", np.asarray(cols["gross_weight_kN"], float) / legal),
-                              "spacing_misfit_m": ("float64", [r["misfit"] for r in rows])})
+    table = make_table(
+        cols,
+        attrs={
+            "source": "wim",
+            "file": str(path),
+            "time_origin": origin_text,
+            "bridge_length_m": bridge_length,
+            "wim_report": summary,
+        },
+        extra={
+            "loaded_fraction": ("float64", np.asarray(cols["gross_weight_kN"], float) / legal),
+            "spacing_misfit_m": ("float64", [r["misfit"] for r in rows]),
+        },
+    )
     return table, report

@@ -12,15 +12,19 @@
   time and when it is on the deck.
 """
 
-from bridgevbi.vehicles.builders import MODEL_BUILDERS
-from bridgevbi.vehicles.database import (
-           build_vehicle,
-           load_vehicle_database,
-           vehicle_from_database,
-)
-from bridgevbi.vehicles.kinematics import VehicleKinematics, kinematics_from_spec
-from bridgevbi.vehicles.model import GRAVITY, VehicleModel, characteristic_frequencies
+from bridgevbi._lazy import lazy_exports
 
-__all__ = ["GRAVITY", "MODEL_BUILDERS", "VehicleKinematics", "VehicleModel", "build_vehicle",
-           "characteristic_frequencies", "kinematics_from_spec", "load_vehicle_database",
-           "vehicle_from_database"]
+__getattr__, __dir__, __all__ = lazy_exports(
+    __name__,
+    {
+        "GRAVITY": ".model",
+        "MODEL_BUILDERS": ".builders",
+        "VehicleKinematics": ".kinematics",
+        "VehicleModel": ".model",
+        "build_vehicle": ".database",
+        "characteristic_frequencies": ".model",
+        "kinematics_from_spec": ".kinematics",
+        "load_vehicle_database": ".database",
+        "vehicle_from_database": ".database",
+    },
+)

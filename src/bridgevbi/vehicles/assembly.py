@@ -12,12 +12,14 @@ The equations of motion and sign conventions are those of :mod:`bridgevbi.vehicl
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from bridgevbi.errors import ScenarioError
-from bridgevbi.vehicles.model import GRAVITY, VehicleModel
+from bridgevbi.vehicles.model import GRAVITY, FloatArray, VehicleModel
 
 
 @dataclass(frozen=True)
@@ -49,8 +51,14 @@ class Axle:
     tyre_damping: float
 
 
-def assemble_planar_vehicle(name, bodies, axles, kingpin=None, static_contact_force=None,
-                            key: str = "parameters"):
+def assemble_planar_vehicle(
+    name: str,
+    bodies: Sequence[Body],
+    axles: Sequence[Axle],
+    kingpin: float | None = None,
+    static_contact_force: npt.ArrayLike | None = None,
+    key: str = "parameters",
+) -> VehicleModel:
     """Assemble M, C, K and the contact data of a planar vehicle.
 
     Parameters
@@ -71,39 +79,44 @@ def assemble_planar_vehicle(name, bodies, axles, kingpin=None, static_contact_fo
         load <= 0, the vehicle would tip) is refused.
     """
     nb = len(bodies)
-    labels_phys, m_phys = [], []
-    bounce_dof, pitch_dof = [], []
+    labels_phys: list[str] = []
+    masses: list[float] = []
+    bounce_dof: list[int] = []
+    pitch_dof: list[int | None] = []
     for b in bodies:
         bounce_dof.append(len(labels_phys))
         labels_phys.append(f"{b.name}_bounce")
-        m_phys.append(b.mass)
+        masses.append(b.mass)
         if b.pitch_inertia is None:
             pitch_dof.append(None)
         else:
             pitch_dof.append(len(labels_phys))
             labels_phys.append(f"{b.name}_pitch")
-            m_phys.append(b.pitch_inertia)
-    axle_dof = {}
+            masses.append(b.pitch_inertia)
+    axle_dof: dict[int, int] = {}
     for i, a in enumerate(axles):
         if a.mass > 0:
             axle_dof[i] = len(labels_phys)
             labels_phys.append(f"axle_{i + 1}")
-            m_phys.append(a.mass)
+            masses.append(a.mass)
     n_phys = len(labels_phys)
-    m_phys = np.asarray(m_phys, float)
+    m_phys = np.asarray(masses, float)
 
-    def body_point(b: int, x: float) -> np.ndarray:
+    def body_point(b: int, x: float) -> FloatArray:
         d = np.zeros(n_phys)
         d[bounce_dof[b]] = 1.0
-        if pitch_dof[b] is not None:
-            d[pitch_dof[b]] = x - bodies[b].x
+        pitch = pitch_dof[b]
+        if pitch is not None:
+            d[pitch] = x - bodies[b].x
         elif abs(x - bodies[b].x) > 1e-12:
             raise ValueError("a body without pitch can only carry axles at its centre of mass")
         return d
 
     K = np.zeros((n_phys, n_phys))
     C = np.zeros((n_phys, n_phys))
-    A_rows, kc, cc = [], [], []
+    A_rows: list[FloatArray] = []
+    tyre_k: list[float] = []
+    tyre_c: list[float] = []
     for i, a in enumerate(axles):
         top = body_point(a.body, a.x)
         if a.mass > 0:
@@ -113,15 +126,15 @@ def assemble_planar_vehicle(name, bodies, axles, kingpin=None, static_contact_fo
             K += a.suspension_stiffness * np.outer(d, d)
             C += a.suspension_damping * np.outer(d, d)
             A_rows.append(bottom)
-            kc.append(a.tyre_stiffness)
-            cc.append(a.tyre_damping)
+            tyre_k.append(a.tyre_stiffness)
+            tyre_c.append(a.tyre_damping)
         else:
             A_rows.append(top)
-            kc.append(a.suspension_stiffness)
-            cc.append(a.suspension_damping)
+            tyre_k.append(a.suspension_stiffness)
+            tyre_c.append(a.suspension_damping)
     A = np.array(A_rows)
-    kc = np.array(kc, float)
-    cc = np.array(cc, float)
+    kc = np.array(tyre_k, float)
+    cc = np.array(tyre_c, float)
     K += A.T @ (kc[:, None] * A)
     C += A.T @ (cc[:, None] * A)
 
@@ -158,15 +171,18 @@ def assemble_planar_vehicle(name, bodies, axles, kingpin=None, static_contact_fo
     else:
         W = np.asarray(static_contact_force, float)
         if W.shape != kc.shape or abs(W.sum() - total_weight) > 1e-6 * total_weight:
-            raise ScenarioError(f"{key}.axle_loads",
-                                f"axle loads sum to {W.sum():.1f} N but the masses weigh "
-                                f"{total_weight:.1f} N")
+            raise ScenarioError(
+                f"{key}.axle_loads",
+                f"axle loads sum to {W.sum():.1f} N but the masses weigh {total_weight:.1f} N",
+            )
     if np.any(W <= 0):
         j = int(np.argmin(W))
-        raise ScenarioError(f"{key}.axle_offsets" if static_contact_force is None else f"{key}.axle_loads",
-                            f"the static load of axle {j + 1} would be {W[j]:.4g} N: the centre of "
-                            "mass must lie between the axles (offsets from it: positive forward, "
-                            "front axle first)")
+        raise ScenarioError(
+            f"{key}.axle_offsets" if static_contact_force is None else f"{key}.axle_loads",
+            f"the static load of axle {j + 1} would be {W[j]:.4g} N: the centre of "
+            "mass must lie between the axles (offsets from it: positive forward, "
+            "front axle first)",
+        )
     return VehicleModel(
         name=name,
         dof_labels=labels,

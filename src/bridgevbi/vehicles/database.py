@@ -22,13 +22,17 @@ from __future__ import annotations
 
 import copy
 import os
-from functools import lru_cache
+from collections.abc import Mapping
 from importlib import resources
 from pathlib import Path
+from typing import Any
 
 from bridgevbi.config.loading import read_yaml_checked
+from bridgevbi.config.schema import schema_default
 from bridgevbi.errors import ScenarioError
-from bridgevbi.vehicles.builders import MODEL_BUILDERS, number_list
+from bridgevbi.filecache import file_cached
+from bridgevbi.validate import number, numbers
+from bridgevbi.vehicles.builders import MODEL_BUILDERS
 from bridgevbi.vehicles.model import VehicleModel
 
 
@@ -41,44 +45,60 @@ def default_database_path() -> Path:
     env = os.environ.get("BRIDGEVBI_VEHICLE_DATABASE")
     if env:
         return Path(env)
-    return Path(str(resources.files("bridgevbi").joinpath("data", "vehicles", "database.yaml")))
+    folder = resources.files("bridgevbi").joinpath("data").joinpath("vehicles")
+    return Path(str(folder.joinpath("database.yaml")))
 
 
-def _load(path: str) -> dict:
+def _load(path: str) -> dict[str, Any]:
     p = Path(path)
     if not p.is_file():
         raise ScenarioError("vehicle_database", f"file not found: {p}")
-    stat = p.stat()
-    return _load_cached(str(p), stat.st_mtime_ns, stat.st_size)
+    return _load_cached(str(p))
 
 
-@lru_cache(maxsize=8)
-def _load_cached(path: str, mtime_ns: int, size: int) -> dict:
+@file_cached(maxsize=8)
+def _load_cached(path: str) -> dict[str, Any]:
+    """The checked database file, read once per process while it is unchanged; shared by
+    every caller, who copy what they change."""
     p = Path(path)
     data = read_yaml_checked(p, "vehicle_database")
     if not isinstance(data, dict) or not isinstance(data.get("vehicles"), dict):
         raise ScenarioError("vehicle_database", f"{p}: expected a mapping with key 'vehicles'")
     for vid, entry in data["vehicles"].items():
-        if not isinstance(entry, dict) or entry.get("model") not in MODEL_BUILDERS \
-                or not isinstance(entry.get("parameters"), dict):
-            raise ScenarioError(f"vehicle_database.{vid}",
-                                f"each entry needs model (one of {sorted(MODEL_BUILDERS)}) and a "
-                                "parameters mapping")
+        if (
+            not isinstance(entry, dict)
+            or entry.get("model") not in MODEL_BUILDERS
+            or not isinstance(entry.get("parameters"), dict)
+        ):
+            raise ScenarioError(
+                f"vehicle_database.{vid}",
+                f"each entry needs model (one of {sorted(MODEL_BUILDERS)}) and a parameters mapping",
+            )
     return data
 
 
-def load_vehicle_database(path=None) -> dict:
+def load_vehicle_database(path: str | os.PathLike[str] | None = None) -> dict[str, dict[str, Any]]:
     """All entries of the database, ``{id: entry}`` (a deep copy)."""
-    return copy.deepcopy(_load(str(path or default_database_path()))["vehicles"])
+    entries: dict[str, dict[str, Any]] = copy.deepcopy(
+        _load(str(path or default_database_path()))["vehicles"]
+    )
+    return entries
 
 
-def vehicle_from_database(vehicle_id: str, overrides=None, path=None,
-                          key: str = "vehicles[].model") -> VehicleModel:
+def vehicle_from_database(
+    vehicle_id: str,
+    overrides: Mapping[str, Any] | None = None,
+    path: str | os.PathLike[str] | None = None,
+    key: str = "vehicles[].model",
+) -> VehicleModel:
     """Build the model of database entry ``vehicle_id`` with parameter ``overrides``."""
     entries = _load(str(path or default_database_path()))["vehicles"]
     if vehicle_id not in entries:
-        raise ScenarioError(key, f"unknown model {vehicle_id!r}; expected one of "
-                                 f"{sorted(MODEL_BUILDERS)} or a database id {sorted(entries)}")
+        raise ScenarioError(
+            key,
+            f"unknown model {vehicle_id!r}; expected one of "
+            f"{sorted(MODEL_BUILDERS)} or a database id {sorted(entries)}",
+        )
     entry = entries[vehicle_id]
     params = copy.deepcopy(entry["parameters"])
     overrides = dict(overrides or {})
@@ -90,18 +110,17 @@ def vehicle_from_database(vehicle_id: str, overrides=None, path=None,
     return MODEL_BUILDERS[entry["model"]](params, key=pkey, name=vehicle_id)
 
 
-def scale_to_gross_weight(params: dict, gross_weight, key: str = "gross_weight") -> dict:
+def scale_to_gross_weight(
+    params: Mapping[str, Any], gross_weight: object, key: str = "gross_weight"
+) -> dict[str, Any]:
     """Parameters with axle loads (and tractor body mass) scaled to ``gross_weight`` [N]."""
-    try:
-        target = float(gross_weight)
-    except (TypeError, ValueError):
-        raise ScenarioError(key, f"expected a weight [N], got {gross_weight!r}") from None
+    target = number(gross_weight, key, "N", positive=True)
     if "axle_loads" not in params:
         raise ScenarioError(key, "this vehicle is not defined by axle loads; cannot rescale it")
-    loads = [float(v) for v in number_list(params["axle_loads"], f"{key.rsplit('.', 1)[0]}.axle_loads",
-                                           "axle loads [N]")]
-    if not target > 0:
-        raise ScenarioError(key, f"expected a positive weight [N], got {gross_weight!r}")
+    loads = [
+        float(v)
+        for v in numbers(params["axle_loads"], f"{key.rsplit('.', 1)[0]}.axle_loads", "axle loads [N]")
+    ]
     factor = target / sum(loads)
     out = dict(params)
     out["axle_loads"] = [v * factor for v in loads]
@@ -113,10 +132,13 @@ def scale_to_gross_weight(params: dict, gross_weight, key: str = "gross_weight")
     return out
 
 
-def build_vehicle(spec: dict, key: str, database=None) -> VehicleModel:
+def build_vehicle(
+    spec: Mapping[str, Any], key: str, database: str | os.PathLike[str] | None = None
+) -> VehicleModel:
     """A vehicle model from a scenario entry (builder name or database id)."""
     name = spec["model"]
-    params = spec.get("parameters", {}) or {}
+    # absent (or None, [] from a Python caller): the schema's default, no parameters
+    params = spec.get("parameters") or schema_default("scenario", "vehicles.parameters")
     if name in MODEL_BUILDERS:
         return MODEL_BUILDERS[name](params, key=f"{key}.parameters", name=name)
     return vehicle_from_database(name, params, path=database, key=f"{key}.model")

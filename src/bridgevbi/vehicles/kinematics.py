@@ -16,12 +16,25 @@ Contacts follow rigidly: x_c = x_f + d × offset_c with offset_c ≤ 0 behind th
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 import scipy.interpolate
+from numpy.typing import NDArray
 
+from bridgevbi.config.schema import schema_default
 from bridgevbi.errors import ScenarioError, warn_input
+from bridgevbi.validate import number
+
+FloatArray = NDArray[np.float64]
+
+#: A vehicle entry's ``direction`` and ``acceleration`` when it leaves them out (the
+#: scenario schema's defaults).
+DEFAULT_DIRECTION: int = schema_default("scenario", "vehicles.direction")
+DEFAULT_ACCELERATION: float = schema_default("scenario", "vehicles.acceleration")
 
 
 @dataclass(frozen=True)
@@ -46,46 +59,51 @@ class VehicleKinematics:
     speed: float
     direction: int = 1
     acceleration: float = 0.0
-    trajectory_time: np.ndarray | None = None
-    trajectory_position: np.ndarray | None = None
+    trajectory_time: FloatArray | None = None
+    trajectory_position: FloatArray | None = None
 
-    def evaluate(self, t) -> tuple[np.ndarray, np.ndarray]:
+    def evaluate(self, t: npt.ArrayLike) -> tuple[FloatArray, FloatArray]:
         """Front-axle position [m] and signed velocity [m/s] at times ``t`` [s]."""
-        t = np.asarray(t, dtype=float)
+        ts = np.asarray(t, dtype=float)
         if self.trajectory_time is not None:
             tt, xx = self.trajectory_time, self.trajectory_position
+            # kinematics_from_spec sets the two samples together
+            assert xx is not None
             spline = scipy.interpolate.PchipInterpolator(tt, xx, extrapolate=False)
-            x = spline(np.clip(t, tt[0], tt[-1]))
-            v = spline.derivative()(np.clip(t, tt[0], tt[-1]))
+            x = spline(np.clip(ts, tt[0], tt[-1]))
+            v = spline.derivative()(np.clip(ts, tt[0], tt[-1]))
             v0, v1 = float(spline.derivative()(tt[0])), float(spline.derivative()(tt[-1]))
-            before, after = t < tt[0], t > tt[-1]
-            x = np.where(before, xx[0] + v0 * (t - tt[0]), x)
-            x = np.where(after, xx[-1] + v1 * (t - tt[-1]), x)
+            before, after = ts < tt[0], ts > tt[-1]
+            x = np.where(before, xx[0] + v0 * (ts - tt[0]), x)
+            x = np.where(after, xx[-1] + v1 * (ts - tt[-1]), x)
             v = np.where(before, v0, np.where(after, v1, v))
             return x, v
         v0, a, d = self.speed, self.acceleration, self.direction
         if a < 0:
             t_stop = v0 / -a
-            tc = np.minimum(t, t_stop)
+            tc = np.minimum(ts, t_stop)
         else:
-            tc = t
+            tc = ts
         s = v0 * tc + 0.5 * a * tc**2
-        v = np.where(t <= tc, v0 + a * tc, 0.0) if a < 0 else v0 + a * t
+        v = np.where(ts <= tc, v0 + a * tc, 0.0) if a < 0 else v0 + a * ts
         return self.position + d * s, d * v
 
 
-def kinematics_from_spec(spec: dict, key: str) -> VehicleKinematics:
+def kinematics_from_spec(spec: Mapping[str, Any], key: str) -> VehicleKinematics:
     """Read ``speed``, ``position``, ``direction``, ``acceleration`` or ``trajectory``."""
-    direction = spec.get("direction", 1)
+    direction = spec.get("direction", DEFAULT_DIRECTION)
     if direction not in (1, -1):
         raise ScenarioError(f"{key}.direction", f"expected 1 (towards +x) or -1, got {direction!r}")
     traj = spec.get("trajectory")
     if traj is not None:
         ignored = [k for k in ("speed", "position", "acceleration") if k in spec]
         if ignored:
-            raise ScenarioError(f"{key}.{ignored[0]}", "a trajectory prescribes the whole motion; "
-                                                      "give either the trajectory or speed, position "
-                                                      "and acceleration")
+            raise ScenarioError(
+                f"{key}.{ignored[0]}",
+                "a trajectory prescribes the whole motion; "
+                "give either the trajectory or speed, position "
+                "and acceleration",
+            )
         if not isinstance(traj, dict) or "time" not in traj or "position" not in traj:
             raise ScenarioError(f"{key}.trajectory", "expected a mapping {time: [s], position: [m]}")
         try:
@@ -102,17 +120,21 @@ def kinematics_from_spec(spec: dict, key: str) -> VehicleKinematics:
         return VehicleKinematics(float(xx[0]), 0.0, direction, 0.0, tt, xx)
     for name in ("speed", "position"):
         if name not in spec:
-            raise ScenarioError(f"{key}.{name}", "missing (expected a number: speed [m/s] > 0, "
-                                                  "position [m] of the front axle at t = 0)")
-    speed = _finite(spec["speed"], f"{key}.speed")
+            raise ScenarioError(
+                f"{key}.{name}",
+                "missing (expected a number: speed [m/s] > 0, position [m] of the front axle at t = 0)",
+            )
+    speed = number(spec["speed"], f"{key}.speed", "m/s")
     if speed < 0:
         raise ScenarioError(f"{key}.speed", f"expected a speed >= 0 [m/s]; use direction for -x, got {speed}")
-    position = _finite(spec["position"], f"{key}.position")
-    accel = _finite(spec.get("acceleration", 0.0), f"{key}.acceleration")
+    position = number(spec["position"], f"{key}.position", "m")
+    accel = number(spec.get("acceleration", DEFAULT_ACCELERATION), f"{key}.acceleration", "m/s^2")
     if abs(accel) > MAX_TYRE_ACCELERATION:
-        warn_input(f"{key}.acceleration",
-                   f"{accel:g} m/s^2 is beyond what tyres can transmit on a dry road (about "
-                   f"{MAX_TYRE_ACCELERATION:g} m/s^2, friction coefficient 0.8 times g)")
+        warn_input(
+            f"{key}.acceleration",
+            f"{accel:g} m/s^2 is beyond what tyres can transmit on a dry road (about "
+            f"{MAX_TYRE_ACCELERATION:g} m/s^2, friction coefficient 0.8 times g)",
+        )
     return VehicleKinematics(position, speed, direction, accel)
 
 
@@ -121,17 +143,9 @@ def kinematics_from_spec(spec: dict, key: str) -> VehicleKinematics:
 MAX_TYRE_ACCELERATION = 0.8 * 9.81
 
 
-def _finite(value, key):
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ScenarioError(key, f"expected a number, got {value!r}") from None
-    if not np.isfinite(v):
-        raise ScenarioError(key, f"expected a finite number, got {value!r}")
-    return v
-
-
-def activity(front_position, direction, vehicle_length, enter, leave):
+def activity(
+    front_position: FloatArray, direction: FloatArray, vehicle_length: FloatArray, enter: float, leave: float
+) -> NDArray[np.bool_]:
     """Whether each vehicle takes part in each step.
 
     A vehicle travelling towards +x is active from when its front axle passes ``enter``
@@ -153,14 +167,21 @@ def activity(front_position, direction, vehicle_length, enter, leave):
     return np.where(d > 0, forward, backward)
 
 
-def exit_time(kinematics, vehicle_length, bridge_start, bridge_end, horizon=7200.0, step=0.05):
+def exit_time(
+    kinematics: Sequence[VehicleKinematics],
+    vehicle_length: Iterable[float],
+    bridge_start: float,
+    bridge_end: float,
+    horizon: float = 7200.0,
+    step: float = 0.05,
+) -> float | None:
     """Earliest time [s] from which every vehicle's rear axle has left the deck, or None
     (some vehicle still on or before the deck after ``horizon`` [s]).
 
     The latest of the vehicles' own exit times: in closed form for constant speed or
     acceleration, on a grid of ``step`` refined by bisection to 1e-9 s for a trajectory.
     """
-    times = []
+    times: list[float] = []
     for kin, length in zip(kinematics, vehicle_length):
         if kin.trajectory_time is None:
             t = _uniform_motion_exit(kin, float(length), bridge_start, bridge_end)
@@ -172,7 +193,9 @@ def exit_time(kinematics, vehicle_length, bridge_start, bridge_end, horizon=7200
     return float(max(times)) if times else 0.0
 
 
-def _uniform_motion_exit(kin, length, bridge_start, bridge_end):
+def _uniform_motion_exit(
+    kin: VehicleKinematics, length: float, bridge_start: float, bridge_end: float
+) -> float | None:
     """Time [s] at which the rear axle passes the exit end: travelled distance
     s(t) = v t + a t²/2 (held once a braking vehicle stops) equal to the distance D from
     the rear axle at t = 0 to the exit end; 0 if it is already past it, None if a braking
@@ -186,7 +209,7 @@ def _uniform_motion_exit(kin, length, bridge_start, bridge_end):
     v, a = kin.speed, kin.acceleration
     if a == 0.0:
         return distance / v if v > 0 else None
-    if a < 0 and v * v / (-2.0 * a) <= distance:   # stops before: distance to standstill
+    if a < 0 and v * v / (-2.0 * a) <= distance:  # stops before: distance to standstill
         return None
     # the smaller root of a t²/2 + v t - D = 0, written without the cancellation of
     # (-v + sqrt(v² + 2 a D)) / a for small |a|
@@ -194,9 +217,16 @@ def _uniform_motion_exit(kin, length, bridge_start, bridge_end):
     return 2.0 * distance / (v + root) if v + root > 0 else None
 
 
-def _searched_exit(kinematics, vehicle_length, bridge_start, bridge_end, horizon, step):
-    def gone(t):
-        t = np.atleast_1d(np.asarray(t, float))
+def _searched_exit(
+    kinematics: Sequence[VehicleKinematics],
+    vehicle_length: Sequence[float],
+    bridge_start: float,
+    bridge_end: float,
+    horizon: float,
+    step: float,
+) -> float | None:
+    def gone(times: npt.ArrayLike) -> NDArray[np.bool_]:
+        t = np.atleast_1d(np.asarray(times, float))
         out = np.ones(t.size, dtype=bool)
         for kin, length in zip(kinematics, vehicle_length):
             x, _ = kin.evaluate(t)

@@ -29,9 +29,13 @@ Models are assembled by :mod:`bridgevbi.vehicles.assembly` and built by name in
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import scipy.linalg
+from numpy.typing import NDArray
+
+FloatArray = NDArray[np.float64]
 
 GRAVITY = 9.81
 """Acceleration of gravity g [m/s²]."""
@@ -61,18 +65,18 @@ class VehicleModel:
     """
 
     name: str
-    dof_labels: tuple
-    mass: np.ndarray
-    damping: np.ndarray
-    stiffness: np.ndarray
-    contact_offset: np.ndarray
-    contact_attachment: np.ndarray
-    contact_stiffness: np.ndarray
-    contact_damping: np.ndarray
-    static_contact_force: np.ndarray
-    physical_labels: tuple | None = None
-    physical_mass: np.ndarray | None = None
-    transformation: np.ndarray | None = None
+    dof_labels: tuple[str, ...]
+    mass: FloatArray
+    damping: FloatArray
+    stiffness: FloatArray
+    contact_offset: FloatArray
+    contact_attachment: FloatArray
+    contact_stiffness: FloatArray
+    contact_damping: FloatArray
+    static_contact_force: FloatArray
+    physical_labels: tuple[str, ...] | None = None
+    physical_mass: FloatArray | None = None
+    transformation: FloatArray | None = None
 
     @property
     def n_dof(self) -> int:
@@ -92,7 +96,7 @@ class VehicleModel:
         """Sum of the static contact forces [N]."""
         return float(self.static_contact_force.sum())
 
-    def natural_frequencies(self):
+    def natural_frequencies(self) -> tuple[FloatArray, FloatArray]:
         """Undamped natural frequencies [Hz] on a rigid road, with mode shapes.
 
         Returns
@@ -106,7 +110,7 @@ class VehicleModel:
         return np.sqrt(np.clip(w2, 0, None)) / (2 * np.pi), vec
 
 
-def characteristic_frequencies(model: VehicleModel) -> dict:
+def characteristic_frequencies(model: VehicleModel) -> dict[str, list[Any]]:
     """Body-bounce, body-pitch and axle-hop frequencies of a vehicle [Hz].
 
     Each mode is assigned to the DOF that holds the largest share of its kinetic energy
@@ -121,13 +125,16 @@ def characteristic_frequencies(model: VehicleModel) -> dict:
         ``{"bounce": [...], "pitch": [...], "axle_hop": [...], "modes": [(f, kind), ...]}``
     """
     freq, vec = model.natural_frequencies()
-    out = {"bounce": [], "pitch": [], "axle_hop": [], "modes": []}
+    out: dict[str, list[Any]] = {"bounce": [], "pitch": [], "axle_hop": [], "modes": []}
+    labels: tuple[str, ...] | None
     if model.physical_mass is not None:
         labels, mass, T = model.physical_labels, model.physical_mass, model.transformation
+        # the assembly sets the three physical-coordinate fields together
+        assert labels is not None and T is not None
     else:
         labels, mass, T = model.dof_labels, np.diag(model.mass), np.eye(model.n_dof)
 
-    def kind(label):
+    def kind(label: str) -> str:
         if "pitch" in label:
             return "pitch"
         if "axle" in label or "hop" in label:
@@ -138,7 +145,7 @@ def characteristic_frequencies(model: VehicleModel) -> dict:
     for f, phi in zip(freq, vec.T):
         energy = mass * (T @ phi) ** 2
         share = {k: energy[kinds == k].sum() for k in ("bounce", "pitch", "axle_hop")}
-        k = max(share, key=share.get)
+        k = max(share, key=share.__getitem__)
         out["modes"].append((float(f), k))
         out[k].append(float(f))
     return out
@@ -148,8 +155,14 @@ def as_moving_forces(model: VehicleModel) -> VehicleModel:
     """The same axles as constant forces W_c (the ``moving_force`` solver method)."""
     n = model.n_contacts
     return VehicleModel(
-        name=model.name, dof_labels=(), mass=np.zeros((0, 0)), damping=np.zeros((0, 0)),
-        stiffness=np.zeros((0, 0)), contact_offset=model.contact_offset,
-        contact_attachment=np.zeros((n, 0)), contact_stiffness=np.zeros(n),
-        contact_damping=np.zeros(n), static_contact_force=model.static_contact_force,
+        name=model.name,
+        dof_labels=(),
+        mass=np.zeros((0, 0)),
+        damping=np.zeros((0, 0)),
+        stiffness=np.zeros((0, 0)),
+        contact_offset=model.contact_offset,
+        contact_attachment=np.zeros((n, 0)),
+        contact_stiffness=np.zeros(n),
+        contact_damping=np.zeros(n),
+        static_contact_force=model.static_contact_force,
     )

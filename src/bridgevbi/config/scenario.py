@@ -1,0 +1,171 @@
+"""A validated scenario as a frozen, typed record whose defaults are the schema's.
+
+:meth:`Scenario.load` reads and validates a scenario (:func:`~bridgevbi.config.loading.load_scenario`)
+and types what :mod:`bridgevbi.simulation` itself reads: the seed, the vehicles' lanes, the
+road's approach length and the ``solver`` and ``output`` sections.  A key the scenario leaves
+out takes the default of ``schemas/scenario.schema.json``
+(:func:`~bridgevbi.config.schema.schema_default`), the one place defaults are written.
+
+Why a typed record rather than the validated mapping with every schema default filled in:
+the ``bridge``, ``vehicles`` and ``road`` sections go on, as the user gave them, to the
+modules that build them, and there the absence of a key means something a filled-in default
+would erase: a modal file keeps its own modes and damping ratios unless the scenario gives
+``bridge.modes`` or ``bridge.damping_ratio``; a trajectory refuses an ``acceleration``
+beside it; a stored roughness realization uses its own grid unless ``grid_spacing`` is
+given.  Filling in only the sections read here keeps the change to this module and
+:mod:`bridgevbi.simulation`, and keeps :attr:`Scenario.given`, the copy written into the
+event Dataset's ``attrs``, the scenario the user wrote.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from bridgevbi.config.loading import load_scenario
+from bridgevbi.config.schema import schema_default
+
+
+def given_or_default(section: Mapping[str, Any], key: str, dotted: str) -> Any:
+    """``section[key]`` if given, else the scenario schema's default of ``dotted``.
+
+    Raises
+    ------
+    KeyError
+        The key is missing and the schema gives it no default (a programming error).
+    """
+    return section[key] if key in section else schema_default("scenario", dotted)
+
+
+@dataclass(frozen=True)
+class SolverSettings:
+    """The ``solver`` section (schema ``solver``).
+
+    Numbers are kept as given (an integer stays an integer), as the solvers and the
+    Dataset's ``attrs`` received them before this record existed.
+    """
+
+    method: str
+    time_step: float | None  # [s]; None: bridgevbi.simulation.default_time_step
+    duration: float | None  # [s]; None: until the last vehicle has left the deck
+    free_vibration: float  # [s]
+    newmark_beta: float  # [-]
+    newmark_gamma: float  # [-]
+    tolerance: float  # [m]
+    max_iterations: int
+
+    @classmethod
+    def from_mapping(cls, solver: Mapping[str, Any]) -> SolverSettings:
+        newmark = given_or_default(solver, "newmark", "solver.newmark")
+        return cls(
+            method=given_or_default(solver, "method", "solver.method"),
+            time_step=float(solver["time_step"]) if "time_step" in solver else None,
+            duration=float(solver["duration"]) if "duration" in solver else None,
+            free_vibration=float(given_or_default(solver, "free_vibration", "solver.free_vibration")),
+            newmark_beta=given_or_default(newmark, "beta", "solver.newmark.beta"),
+            newmark_gamma=given_or_default(newmark, "gamma", "solver.newmark.gamma"),
+            tolerance=given_or_default(solver, "tolerance", "solver.tolerance"),
+            max_iterations=given_or_default(solver, "max_iterations", "solver.max_iterations"),
+        )
+
+
+@dataclass(frozen=True)
+class OutputSettings:
+    """The ``output`` section (schema ``output``)."""
+
+    stations: tuple[float, ...] | None  # [m]; None: each span's midpoint
+    lane: int
+    vehicle_response: bool
+    recovery: str
+
+    @classmethod
+    def from_mapping(cls, output: Mapping[str, Any]) -> OutputSettings:
+        stations = output.get("stations")
+        return cls(
+            stations=None if stations is None else tuple(stations),
+            lane=int(given_or_default(output, "lane", "output.lane")),
+            vehicle_response=bool(given_or_default(output, "vehicle_response", "output.vehicle_response")),
+            recovery=given_or_default(output, "recovery", "output.recovery"),
+        )
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One validated scenario.
+
+    Attributes
+    ----------
+    given : dict
+        The validated mapping as given (a deep copy), without defaults filled in.
+    base_dir : Path
+        Folder the scenario's relative paths refer to.
+    seed : int
+        Seed of the road roughness [-].
+    vehicle_database : str or None
+        Absolute path of the vehicle database, None for the package's.
+    lanes : tuple of int
+        Lane index of each vehicle.
+    road : dict
+        The ``road`` section without ``approach_length`` (for :mod:`bridgevbi.road.profile`).
+    approach_length : float
+        Road simulated before and after the deck [m].
+    solver, output : SolverSettings, OutputSettings
+    """
+
+    given: dict[str, Any]
+    base_dir: Path
+    seed: int
+    vehicle_database: str | None
+    lanes: tuple[int, ...]
+    road: dict[str, Any]
+    approach_length: float
+    solver: SolverSettings
+    output: OutputSettings
+
+    @property
+    def bridge(self) -> dict[str, Any]:
+        """The ``bridge`` section as given (for :func:`bridgevbi.bridge.build.build_bridge`)."""
+        bridge: dict[str, Any] = self.given["bridge"]
+        return bridge
+
+    @property
+    def vehicles(self) -> list[dict[str, Any]]:
+        """The ``vehicles`` entries as given (for the vehicle builders and kinematics)."""
+        vehicles: list[dict[str, Any]] = self.given["vehicles"]
+        return vehicles
+
+    @classmethod
+    def from_mapping(cls, data: dict[str, Any], base_dir: Path) -> Scenario:
+        """The record of a mapping already validated by :func:`load_scenario`."""
+        road = dict(data.get("road") or {})
+        approach = float(
+            road.pop("approach_length")
+            if "approach_length" in road
+            else schema_default("scenario", "road.approach_length")
+        )
+        database = data.get("vehicle_database")
+        return cls(
+            given=data,
+            base_dir=base_dir,
+            seed=int(given_or_default(data, "seed", "seed")),
+            vehicle_database=None if database is None else str((base_dir / database).resolve()),
+            lanes=tuple(int(given_or_default(v, "lane", "vehicles.lane")) for v in data["vehicles"]),
+            road=road,
+            approach_length=approach,
+            solver=SolverSettings.from_mapping(data.get("solver") or {}),
+            output=OutputSettings.from_mapping(data.get("output") or {}),
+        )
+
+    @classmethod
+    def load(cls, scenario: dict[str, Any] | str | Path) -> Scenario:
+        """Read and validate a scenario (mapping or YAML path) into its record.
+
+        Raises
+        ------
+        ScenarioError
+            The first problem, naming the dotted key.
+        """
+        data, base = load_scenario(scenario)
+        return cls.from_mapping(data, base)

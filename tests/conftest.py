@@ -1,8 +1,0 @@
-"""Pytest configuration: make ``tests/`` importable (``from references import ...``)."""
-
-import os
-import sys
-
-_TESTS_DIR = os.path.dirname(os.path.abspath(__file__))
-if _TESTS_DIR not in sys.path:
-    sys.path.insert(0, _TESTS_DIR)
