@@ -129,8 +129,10 @@ class KernelInputs(NamedTuple):
     """Everything a kernel reads, as one typed bundle (short names: the legend above).
 
     numba types a named tuple field by field (dtype, dimensions, layout, read-only flag)
-    and unpacks the fields at compile time, so a kernel taking the bundle costs no more per
-    step than one taking the arrays one by one.  Built by
+    and unpacks the fields at compile time.  A compiled (not inlined) call still passes the
+    bundle as its flattened members (some 270 machine words), so a helper that takes it and
+    runs every step, or that returns the work arrays, is ``inline="always"``: the helpers
+    then cost what they did when the kernels took the arrays one by one.  Built by
     :func:`bridgevbi.solve.solvers.kernel_inputs`, which makes every array C-contiguous
     and read-only: the read-only flag is part of numba's type, and one type for every
     caller means one compiled (and cached) version of each kernel.
@@ -243,7 +245,7 @@ def _road_at(x0: float, dx: float, elev: FloatArray, lane: int, x: float) -> tup
     return r0 + w * (r1 - r0), (r1 - r0) / dx
 
 
-@numba.njit(**_JIT)
+@numba.njit(inline="always", **_JIT)
 def _kinematics(
     n: int,
     inp: KernelInputs,
@@ -254,7 +256,11 @@ def _kinematics(
     rs: FloatArray,
     vc: FloatArray,
 ) -> None:
-    """Mode ordinates, road elevation and slope, and velocity of every active contact."""
+    """Mode ordinates, road elevation and slope, and velocity of every active contact.
+
+    Inlined (numba IR) into the kernels: called every step, and a compiled call would pass
+    the whole bundle.
+    """
     active, con_ptr, xf, vf, direction, lane = (
         inp.active,
         inp.con_ptr,
@@ -589,13 +595,17 @@ def _bridge_history(
         )
 
 
-@numba.njit(**_JIT)
+@numba.njit(inline="always", **_JIT)
 def _setup(inp: KernelInputs) -> _Setup:
     """What the coupled and iterative kernels start from.
 
     Allocates the output histories (:func:`_histories`) and the work arrays both methods
     use, puts bridge and vehicles in their coupled static equilibrium at t = 0
-    (:func:`_initial_state`) and stores that first step.
+    (:func:`_initial_state`) and stores that first step.  Inlined (numba IR) into the
+    kernels, so that the work arrays are allocated in the kernel itself, as they were before
+    the set-up was shared: returned from a compiled call, each comes back as a separate
+    array structure (its own shape values, unrelated to ``nm`` and ``NC`` for the
+    compiler), and the step loop measured a few per cent slower.
 
     Returns
     -------
