@@ -45,7 +45,8 @@ import pandas as pd
 from bridgevbi.config.schema import schema_default
 from bridgevbi.errors import ScenarioError
 from bridgevbi.traffic.table import COLUMNS, _kind, make_table, validate_table
-from bridgevbi.traffic.vehicles import table_to_vehicles
+from bridgevbi.traffic.vehicles import vehicles_from_rows
+from bridgevbi.vehicles.database import load_vehicle_database
 
 #: Event types, in the order of :func:`event_statistics`.
 EVENT_TYPES = ("single", "following", "side_by_side", "staggered", "opposing", "multiple", "platoon")
@@ -439,13 +440,20 @@ def events_to_scenarios(
     road = copy.deepcopy(road)
     if "approach_length" not in road:
         road["approach_length"] = float(vehicles_by_event.attrs.get("lead_in_length_m", DEFAULT_LEAD_IN))
+    # Without its attrs: pandas deep-copies a frame's attrs into every column and row it hands
+    # out (3.8 million deepcopy calls, most of the design stage's time on the default study),
+    # and the rows' values are all a scenario takes.
+    plain = vehicles_by_event.copy(deep=False)
+    plain.attrs = {}
+    validate_table(plain, "vehicles_by_event")
+    db = load_vehicle_database(database)
     out = []
-    for eid, rows in vehicles_by_event.groupby("event_id", sort=True):
+    for eid, rows in plain.groupby("event_id", sort=True):
         scenario = {
             "name": f"event_{int(eid)}",
             "seed": int(seed),
             "bridge": copy.deepcopy(bridge),
-            "vehicles": table_to_vehicles(rows.reset_index(drop=True), 0.0, database),
+            "vehicles": vehicles_from_rows(rows.reset_index(drop=True), 0.0, db),
             "road": copy.deepcopy(road),
             "solver": copy.deepcopy(solver),
             "output": copy.deepcopy(output),

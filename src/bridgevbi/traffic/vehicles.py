@@ -27,6 +27,7 @@ change on the deck is not represented.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
@@ -117,7 +118,18 @@ def table_to_vehicles(table: pd.DataFrame, time_origin: float = 0.0, database=No
         ``parameters`` from :func:`vehicle_parameters` (axle loads converted to N).
     """
     validate_table(table)
-    db = load_vehicle_database(database)
+    return vehicles_from_rows(table, time_origin, load_vehicle_database(database))
+
+
+def vehicles_from_rows(
+    table: pd.DataFrame, time_origin: float, db: Mapping[str, dict[str, Any]]
+) -> list[dict[str, Any]]:
+    """:func:`table_to_vehicles` for a table already validated, with the database loaded.
+
+    :func:`bridgevbi.traffic.events.events_to_scenarios` validates a whole stream once and
+    loads the database once for its hundreds of events; ``db`` is only read (the parameters
+    returned are new objects).
+    """
     out = []
     for i, row in enumerate(table[list(COLUMNS)].itertuples(index=False)):
         if row.model not in db:
