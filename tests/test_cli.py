@@ -6,6 +6,7 @@ import sys
 import pytest
 import xarray as xr
 import yaml
+from inputs import LIGHT_QUARTER_CAR
 
 from bridgevbi.cli import main
 
@@ -14,14 +15,7 @@ GOOD = {
     "vehicles": [
         {
             "model": "quarter_car",
-            "parameters": {
-                "sprung_mass": 4000.0,
-                "unsprung_mass": 400.0,
-                "suspension_stiffness": 4e5,
-                "suspension_damping": 1e4,
-                "tyre_stiffness": 2e6,
-                "tyre_damping": 1e3,
-            },
+            "parameters": LIGHT_QUARTER_CAR,
             "speed": 20.0,
             "position": -10.0,
         }

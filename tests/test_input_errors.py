@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from inputs import LIGHT_QUARTER_CAR
 
 from bridgevbi.config.loading import load_scenario
 from bridgevbi.errors import ScenarioError
@@ -410,14 +411,7 @@ def test_iterative_steps_that_never_converge_are_reported():
                 "model": "quarter_car",
                 "speed": 20.0,
                 "position": -5.0,
-                "parameters": {
-                    "sprung_mass": 4000.0,
-                    "unsprung_mass": 400.0,
-                    "suspension_stiffness": 4e5,
-                    "suspension_damping": 1e4,
-                    "tyre_stiffness": 2e6,
-                    "tyre_damping": 1e3,
-                },
+                "parameters": LIGHT_QUARTER_CAR,
             }
         ],
         "solver": {"time_step": 0.005, "method": "iterative", "tolerance": 1e-15, "max_iterations": 2},

@@ -5,6 +5,7 @@ path: the same numbers as a measured profile); bad references name the key."""
 import numpy as np
 import pytest
 import xarray as xr
+from inputs import QUARTER_CAR
 
 import bridgevbi
 from bridgevbi import ScenarioError
@@ -104,14 +105,7 @@ def test_engine_with_stored_roughness_equals_the_same_profile_given_as_measured(
                 "model": "quarter_car",
                 "speed": 15.0,
                 "position": -20.0,
-                "parameters": {
-                    "sprung_mass": 9000.0,
-                    "unsprung_mass": 1000.0,
-                    "suspension_stiffness": 4.0e5,
-                    "suspension_damping": 1.0e4,
-                    "tyre_stiffness": 3.0e6,
-                    "tyre_damping": 0.0,
-                },
+                "parameters": QUARTER_CAR,
             }
         ],
         "solver": {"time_step": 0.005},

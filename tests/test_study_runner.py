@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import xarray as xr
+from inputs import QUARTER_CAR
 
 import bridgevbi
 from bridgevbi.io import write_netcdf_atomic
@@ -26,14 +27,6 @@ from bridgevbi.study import (
 
 SEED = 20240611
 N = 7
-QUARTER_CAR = {
-    "sprung_mass": 9000.0,
-    "unsprung_mass": 1000.0,
-    "suspension_stiffness": 4.0e5,
-    "suspension_damping": 1.0e4,
-    "tyre_stiffness": 3.0e6,
-    "tyre_damping": 0.0,
-}
 #: Wall-clock figures differ from run to run; everything else must be bit-identical.
 TIMING = ["simulate_wall_time_s", "solver_wall_time_s"]
 #: Added by the runner, not by the event summary.

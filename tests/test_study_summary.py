@@ -4,20 +4,13 @@ import json
 
 import numpy as np
 import pytest
+from inputs import QUARTER_CAR
 
 import bridgevbi
 from bridgevbi.study import select_time_history, summarize_event
 from bridgevbi.study.summary import SUMMARY_VARIABLES
 
 G = 9.81
-QUARTER_CAR = {
-    "sprung_mass": 9000.0,
-    "unsprung_mass": 1000.0,
-    "suspension_stiffness": 4.0e5,
-    "suspension_damping": 1.0e4,
-    "tyre_stiffness": 3.0e6,
-    "tyre_damping": 0.0,
-}
 
 
 def scenario(vehicles, spans=(20.0,), roughness="B"):

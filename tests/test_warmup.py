@@ -5,21 +5,13 @@ import subprocess
 import sys
 
 import numpy as np
+from inputs import QUARTER_CAR
 
 import bridgevbi
 from bridgevbi.bridge.beam import beam_modal_model
 from bridgevbi.io import write_netcdf_atomic
 from bridgevbi.solve import solvers
 from bridgevbi.warmup import warm_up
-
-QUARTER_CAR = {
-    "sprung_mass": 9000.0,
-    "unsprung_mass": 1000.0,
-    "suspension_stiffness": 4.0e5,
-    "suspension_damping": 1.0e4,
-    "tyre_stiffness": 3.0e6,
-    "tyre_damping": 0.0,
-}
 
 
 def _scenario(bridge, speed=15.0, method="coupled"):

@@ -3,8 +3,9 @@
 A workflow job imports one module (say :mod:`bridgevbi.traffic.table`); Python first runs
 the ``__init__`` of every package on the way.  If those imported their submodules
 eagerly, each job would pay for numba, matplotlib, scipy.interpolate and xarray whether it
-used them or not (1.9 s per events job before).  Each package ``__init__`` therefore lists
-where its public names live and lets this module import them when first asked for.
+used them or not (``import bridgevbi.traffic.events`` took 2.3 CPU-s that way, 1.0 now).
+Each package ``__init__`` therefore lists where its public names live and lets this module
+import them when first asked for.
 """
 
 from __future__ import annotations

@@ -71,24 +71,13 @@ the output histories) through :func:`_setup`.
 
 from __future__ import annotations
 
-from typing import NamedTuple, TypeAlias, TypedDict
+from typing import NamedTuple, TypeAlias
 
 import numba
 import numpy as np
 
+from bridgevbi._jit import JIT as _JIT
 from bridgevbi.solve.problem import BoolArray, FloatArray, IntArray
-
-
-class _JitOptions(TypedDict):
-    """The options of every kernel's ``numba.njit`` (typed, so that mypy checks them
-    against numba's signature of ``njit``)."""
-
-    cache: bool
-    nogil: bool
-    fastmath: bool
-
-
-_JIT: _JitOptions = {"cache": True, "nogil": True, "fastmath": False}
 
 Histories: TypeAlias = tuple[
     FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, IntArray

@@ -97,26 +97,15 @@ import copy
 import json
 import math
 from dataclasses import dataclass, field
-from typing import TypedDict, cast
+from typing import cast
 
 import numba
 import numpy as np
 import pandas as pd
 
+from bridgevbi._jit import JIT as _JIT
 from bridgevbi.config.schema import load_schema, validate_against_schema
 from bridgevbi.errors import ScenarioError
-
-
-class _JitOptions(TypedDict):
-    """The options of every kernel's ``numba.njit`` (typed, so that mypy checks them
-    against numba's signature of ``njit``)."""
-
-    cache: bool
-    nogil: bool
-    fastmath: bool
-
-
-_JIT: _JitOptions = {"cache": True, "nogil": True, "fastmath": False}
 
 #: Steps whose uniforms are drawn at once (memory (block, kinds, vehicles) doubles).
 _BLOCK = 4096

@@ -94,27 +94,15 @@ uses).
 from __future__ import annotations
 
 import math
-from typing import TypedDict, cast
+from typing import cast
 
 import numba
 import numpy as np
 import pandas as pd
 
+from bridgevbi._jit import JIT as _JIT
 from bridgevbi.errors import ScenarioError
 from bridgevbi.validate import number
-
-
-class _JitOptions(TypedDict):
-    """The options of every kernel's ``numba.njit`` (typed, so that mypy checks them
-    against numba's signature of ``njit``)."""
-
-    cache: bool
-    nogil: bool
-    fastmath: bool
-
-
-_JIT: _JitOptions = {"cache": True, "nogil": True, "fastmath": False}
-
 
 #: Relative overshoot of PCHIP's acceleration that the speed-dependent limits allow for.
 PCHIP_TOLERANCE = 0.05
