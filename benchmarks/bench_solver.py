@@ -44,6 +44,20 @@ def timed(scenario, repeat=3, **solver_kwargs):
     return event, result, best / event.problem.n_steps * 1e6
 
 
+def ways(scenario, label):
+    """The same event with each way of solving the modal equations: us/step and counts."""
+    lines = []
+    base = None
+    for way in ("direct", "auto"):
+        _, result, us = timed(scenario, modal_solve=way)
+        base = base or us
+        counts = ", ".join(f"{k} {v}" for k, v in result.modal_solves.items() if v)
+        lines.append(
+            f"  {label}, modal solve {way:<6}: {us:8.2f} us/step ({base / us:5.2f} x direct; steps: {counts})"
+        )
+    return lines
+
+
 def vehicles_on_deck(event):
     p = event.problem
     pos = contact_positions(p.front_position, p.direction, p.contact_offset, p.con_ptr)
@@ -84,10 +98,28 @@ def case_fifteen_trucks():
     }
     event, _, us = timed(sc)
     n_on = vehicles_on_deck(event)
-    return (
+    head = (
         f"50 modes, {n_on.min()}-{n_on.max()} four-axle trucks (M3, 6 DOF each) on the deck, "
         f"{event.problem.n_steps} steps: {us:.2f} us/step"
     )
+    return "\n".join([head, *ways(sc, "15 trucks")])
+
+
+def case_many_modes():
+    """One five-axle truck (M5) on the three-span girder with 50, 100 and 200 modes: the
+    cost of a step must not jump with the mode count (Woodbury: 5 contacts, not 200 modes)."""
+    lines = []
+    for nm in (50, 100, 200):
+        sc = {
+            "bridge": dict(THREE_SPAN, modes=nm),
+            "vehicles": [{"model": "M5", "speed": 25.0, "position": -20.0}],
+            "road": {"approach_length": 20.0, "roughness": {"class": "B", "seed": 1}},
+            "solver": {"time_step": 0.002},
+        }
+        event, _, us = timed(sc)
+        lines.append(f"{nm} modes, 1 truck (M5), {event.problem.n_steps} steps: {us:.2f} us/step")
+        lines.extend(ways(sc, f"{nm} modes"))
+    return "\n".join(lines)
 
 
 def busy_flow(n=100, mean_gap=15.0, speed=40 / 3.6, seed=2018):
@@ -116,11 +148,12 @@ def case_tvdum():
     }
     event, ref, us = timed(sc, repeat=2)
     n_on = vehicles_on_deck(event)
+    counts = ", ".join(f"{k} {v}" for k, v in ref.modal_solves.items() if v)
     lines = [
         f"TVDUM case: 3 x 40 m, 50 modes, 100 vehicles (M1-M7), dt 0.01 s, "
         f"{event.problem.n_steps} steps, {n_on.max()} vehicles on the deck at most "
         f"({n_on[n_on > 0].mean():.1f} on average while occupied)",
-        f"  coupled (TVDUM):            {us:8.2f} us/step, 1 solve per step",
+        f"  coupled (TVDUM):            {us:8.2f} us/step, 1 solve per step (modal solves: {counts})",
     ]
     phi = event.bridge.shape_at(0, np.array([60.0]))[0]
     w_ref = ref.q @ phi
@@ -148,6 +181,7 @@ def main():
     )
     print(case_one_truck())
     print(case_fifteen_trucks())
+    print(case_many_modes())
     print(case_tvdum())
 
 

@@ -62,9 +62,12 @@ the output histories) through :func:`_setup`.
 #   e0, ev          e = k_t u + c_t u̇ [N]: its part known before the solve, and all of it
 #   p0              contact force with e = 0 (p0 of eq. 1) [N]
 #   Em              ∂e/∂q_{n+1} per contact, (C, nm) [N kg^-1/2 m^-1]
-#   Zm              (Y E) rows, (C, nm) (coupled); Y_s k_t φ rows (initial state)
+#   Zm              Y_s k_t φ rows, (C, nm) (the coupled static state at t = 0)
 #   PhiOn, ZOn      φ and (Y E) rows of the contacts on the deck, gathered for one product
 #   L, rhs, sol     condensed modal matrix [1/s²] (eq. 2), its right side and q_{n+1}
+#   cbuf, tw, acc   work of the modal solve: Woodbury's nb × nb matrix, Z q or Z y, sums
+#   ikb             1 / kb
+#   cell            each contact's grid cell at the last step (-1 off the deck)
 #   hq              history part of q̇_{n+1} = a1 q_{n+1} + hq [kg^1/2 m/s]
 #   kb              K̂_B = ω² + a0 + 2ζω a1, the bridge's modal K̂ [1/s²]
 #   b, tmp          vehicle-sized work vectors: Newmark history b (force [N]) and K̂⁻¹ b
@@ -110,6 +113,7 @@ _Setup: TypeAlias = tuple[
     FloatArray,  # rhs
     FloatArray,  # hq
     FloatArray,  # kb
+    IntArray,  # cell
 ]
 """What :func:`_setup` returns (legend above)."""
 
@@ -178,47 +182,49 @@ def _locate(grid: FloatArray, x: float) -> int:
     return lo
 
 
-@numba.njit(**_JIT)
-def _shape_at(
-    grid: FloatArray,
-    shape: FloatArray,
-    slope: FloatArray,
-    lane: int,
-    x: float,
-    phi: FloatArray,
-    dphi: FloatArray,
-) -> bool:
-    """Cubic Hermite mode ordinates φ(x) and slopes φ'(x); returns False off the deck."""
-    i = _locate(grid, x)
-    nm = phi.size
-    if i < 0:
-        for m in range(nm):
-            phi[m] = 0.0
-            dphi[m] = 0.0
-        return False
+@numba.njit(inline="always", **_JIT)
+def _locate_from(grid: FloatArray, x: float, hint: int) -> int:
+    """:func:`_locate`, trying first the cell ``hint`` (the contact's cell at the previous
+    step) and its neighbours: a wheel moves less than one cell per step, so the binary
+    search runs only when a contact enters the deck.  Returns the same index as
+    :func:`_locate` for every x."""
+    n = grid.size
+    if x < grid[0] or x > grid[n - 1]:
+        return -1
+    if 0 <= hint <= n - 2:
+        for i in (hint, hint + 1, hint - 1):
+            if 0 <= i <= n - 2 and grid[i] <= x and (i == n - 2 or x < grid[i + 1]):
+                return i
+    return _locate(grid, x)
+
+
+@numba.njit(inline="always", **_JIT)
+def _hermite(
+    grid: FloatArray, i: int, x: float
+) -> tuple[float, float, float, float, float, float, float, float]:
+    """Cubic Hermite weights of cell i at x: φ(x) = h00 φ_i + h10 φ'_i + h01 φ_{i+1} +
+    h11 φ'_{i+1} and φ'(x) = d00 φ_i + d10 φ'_i + d01 φ_{i+1} + d11 φ'_{i+1}.
+
+    This and the other per-contact helpers are inlined (numba IR): a compiled call that
+    returns a tuple costs about 0.1 µs, as much as the 50-mode interpolation it serves.
+    """
     h = grid[i + 1] - grid[i]
     s = (x - grid[i]) / h
     s2 = s * s
     s3 = s2 * s
-    h00 = 2 * s3 - 3 * s2 + 1
-    h10 = (s3 - 2 * s2 + s) * h
-    h01 = -2 * s3 + 3 * s2
-    h11 = (s3 - s2) * h
-    d00 = (6 * s2 - 6 * s) / h
-    d10 = 3 * s2 - 4 * s + 1
-    d01 = (-6 * s2 + 6 * s) / h
-    d11 = 3 * s2 - 2 * s
-    for m in range(nm):
-        a0 = shape[lane, i, m]
-        b0 = slope[lane, i, m]
-        a1 = shape[lane, i + 1, m]
-        b1 = slope[lane, i + 1, m]
-        phi[m] = h00 * a0 + h10 * b0 + h01 * a1 + h11 * b1
-        dphi[m] = d00 * a0 + d10 * b0 + d01 * a1 + d11 * b1
-    return True
+    return (
+        2 * s3 - 3 * s2 + 1,
+        (s3 - 2 * s2 + s) * h,
+        -2 * s3 + 3 * s2,
+        (s3 - s2) * h,
+        (6 * s2 - 6 * s) / h,
+        3 * s2 - 4 * s + 1,
+        (-6 * s2 + 6 * s) / h,
+        3 * s2 - 2 * s,
+    )
 
 
-@numba.njit(**_JIT)
+@numba.njit(inline="always", **_JIT)
 def _road_at(x0: float, dx: float, elev: FloatArray, lane: int, x: float) -> tuple[float, float]:
     """Road elevation r [m] and slope r' [-] (piecewise-linear interpolation)."""
     n = elev.shape[1]
@@ -234,6 +240,16 @@ def _road_at(x0: float, dx: float, elev: FloatArray, lane: int, x: float) -> tup
     return r0 + w * (r1 - r0), (r1 - r0) / dx
 
 
+@numba.njit(**_JIT)
+def _clear_rows(phi: FloatArray, dphi: FloatArray, c: int) -> None:
+    """φ = φ' = 0 for contact c (off the deck).  A separate call, run only when a contact
+    leaves the deck: written in the step loop's branch, it kept LLVM from vectorising the
+    interpolation beside it (2x slower at 50 modes)."""
+    for m in range(phi.shape[1]):
+        phi[c, m] = 0.0
+        dphi[c, m] = 0.0
+
+
 @numba.njit(inline="always", **_JIT)
 def _kinematics(
     n: int,
@@ -244,11 +260,17 @@ def _kinematics(
     rr: FloatArray,
     rs: FloatArray,
     vc: FloatArray,
+    cell: IntArray,
 ) -> None:
-    """Mode ordinates, road elevation and slope, and velocity of every active contact.
+    """Mode ordinates φ(x_c) and slopes φ'(x_c) (cubic Hermite, zero off the deck), road
+    elevation and slope, and velocity of every active contact.
 
     Inlined (numba IR) into the kernels: called every step, and a compiled call would pass
-    the whole bundle.
+    the whole bundle.  The interpolation is written out here over row views of the four
+    grid rows: as a compiled call per contact with 3-D indexing inside (before), it cost
+    twice as much at 50 modes.  ``cell[c]`` keeps contact c's grid cell (-1 off the deck,
+    where φ rows are zero: they start zero and are cleared when the contact leaves) for the
+    next step's search (:func:`_locate_from`).
     """
     active, con_ptr, xf, vf, direction, lane = (
         inp.active,
@@ -260,14 +282,31 @@ def _kinematics(
     )
     coff, grid, shape, slope = inp.coff, inp.grid, inp.shape, inp.slope
     rx0, rdx, relev = inp.rx0, inp.rdx, inp.relev
+    nm = shape.shape[2]
     for i in range(lane.size):
         if not active[n, i]:
             continue
+        la = lane[i]
         for c in range(con_ptr[i], con_ptr[i + 1]):
             x_c = xf[n, i] + direction[i] * coff[c]
             vc[c] = vf[n, i]
-            onb[c] = _shape_at(grid, shape, slope, lane[i], x_c, phi[c], dphi[c])
-            rr[c], rs[c] = _road_at(rx0, rdx, relev, lane[i], x_c)
+            k = _locate_from(grid, x_c, cell[c])
+            if k >= 0:
+                h00, h10, h01, h11, d00, d10, d01, d11 = _hermite(grid, k, x_c)
+                a0 = shape[la, k]
+                b0 = slope[la, k]
+                a1 = shape[la, k + 1]
+                b1 = slope[la, k + 1]
+                pr = phi[c]
+                dr = dphi[c]
+                for m in range(nm):
+                    pr[m] = h00 * a0[m] + h10 * b0[m] + h01 * a1[m] + h11 * b1[m]
+                    dr[m] = d00 * a0[m] + d10 * b0[m] + d01 * a1[m] + d11 * b1[m]
+            elif cell[c] >= 0:
+                _clear_rows(phi, dphi, c)  # left the deck: φ = 0 from now on
+            cell[c] = k
+            onb[c] = k >= 0
+            rr[c], rs[c] = _road_at(rx0, rdx, relev, la, x_c)
 
 
 @numba.njit(**_JIT)
@@ -499,6 +538,29 @@ def _vehicle_update(
         zdd[d0 + r_] = zdd_new
 
 
+@numba.njit(inline="always", **_JIT)
+def _dot(x: FloatArray, y: FloatArray) -> float:
+    """Σ x_m y_m over a mode-length row, in four interleaved partial sums: one dependent
+    chain of additions costs some 4 cycles an element, four run side by side (and in one
+    vector register); the order is fixed, so the result does not depend on the compiler."""
+    n = x.size
+    s0 = 0.0
+    s1 = 0.0
+    s2 = 0.0
+    s3 = 0.0
+    m = 0
+    while m + 4 <= n:
+        s0 += x[m] * y[m]
+        s1 += x[m + 1] * y[m + 1]
+        s2 += x[m + 2] * y[m + 2]
+        s3 += x[m + 3] * y[m + 3]
+        m += 4
+    while m < n:
+        s0 += x[m] * y[m]
+        m += 1
+    return (s0 + s1) + (s2 + s3)
+
+
 @numba.njit(cache=True, nogil=True, fastmath=True)
 def _gauss_solve(L: FloatArray, rhs: FloatArray, out: FloatArray) -> None:
     """Solve L x = rhs by Gaussian elimination with partial pivoting; L, rhs overwritten.
@@ -539,6 +601,134 @@ def _gauss_solve(L: FloatArray, rhs: FloatArray, out: FloatArray) -> None:
         for j in range(k + 1, n):
             acc -= L[k, j] * out[j]
         out[k] = acc / L[k, k]
+
+
+#: Ways of solving the condensed modal equations (2) of a step, by name (``modal_solve``).
+#: ``auto`` picks per step: Woodbury for few contacts, else the matrix-free iteration,
+#: falling back to the direct solve when the iteration does not contract.
+MODAL_SOLVES = {"auto": 0, "direct": 1, "woodbury": 2, "iteration": 3}
+
+#: The iteration stops when a sweep changes no modal coordinate by more than this times the
+#: largest one: with the contraction factor held below ``_CONTRACTION_LIMIT`` the remaining
+#: error is then below the same bound, a few units of round-off for 50-200 modes.
+_SWEEP_TOLERANCE = 1e-14
+#: A sweep that reduces the change by less than this factor (after the second) hands the
+#: step to the direct solve: at that rate the iteration would cost more than the solve.
+_CONTRACTION_LIMIT = 0.3
+_MAX_SWEEPS = 40
+#: Woodbury when its nb²·nm + nb³/3 flops are fewer than those of this many sweeps' worth
+#: (nb·nm each) of the iteration: nb + nb²/(3 nm) <= _WOODBURY_SWEEPS.
+_WOODBURY_SWEEPS = 12.0
+
+
+@numba.njit(cache=True, nogil=True, fastmath=True)
+def _modal_solve(
+    strategy: int,
+    nb: int,
+    PhiOn: FloatArray,
+    ZOn: FloatArray,
+    kb: FloatArray,
+    ikb: FloatArray,
+    rhs: FloatArray,
+    sol: FloatArray,
+    L: FloatArray,
+    cbuf: FloatArray,
+    t: FloatArray,
+    acc: FloatArray,
+) -> int:
+    """Solve (K̂_B + Φᵀ Z) q = rhs (eq. 2), Φ = PhiOn[:nb], Z = ZOn[:nb], K̂_B = diag(kb),
+    ikb = 1 / kb; the solution goes to ``sol``, ``rhs`` is kept.
+
+    Three exact-to-round-off ways, as ``strategy`` (:data:`MODAL_SOLVES`) says:
+
+    - direct: assemble the nm × nm matrix (one BLAS product) and eliminate, nm²·nb + nm³/3
+      flops;
+    - Woodbury: q = y − K̂_B⁻¹ Φᵀ s with y = K̂_B⁻¹ rhs and (I + Z K̂_B⁻¹ Φᵀ) s = Z y, an
+      nb × nb solve, nb²·nm + nb³/3 flops: exact, and far cheaper when few contacts are on
+      a deck of many modes;
+    - iteration: q ← K̂_B⁻¹ (rhs − Φᵀ (Z q)) from q = K̂_B⁻¹ rhs, 2·nb·nm flops a sweep.  It
+      converges because K̂_B = ω² + a0 + 2ζω a1 dominates the contacts' stiffness for a
+      step short enough to resolve the vehicles (‖K̂_B⁻¹ Φᵀ Z‖ of order 1e-3 in the
+      default study: 4-6 sweeps to round-off); when a sweep contracts by less than
+      ``_CONTRACTION_LIMIT`` the step falls back to the direct solve.
+
+    fastmath (vector reassociation of the sums) changes results only at round-off.
+
+    Returns
+    -------
+    int
+        1 for the direct solve, 2 for Woodbury, 3 + sweeps for the iteration and
+        -(3 + sweeps) when it fell back to the direct solve (the step's diagnostic).
+    """
+    nm = kb.size
+    if strategy == 0:
+        cost = nb + nb * nb / (3.0 * nm)
+        strategy = 2 if (nb < nm and cost <= _WOODBURY_SWEEPS) else 3
+    if strategy == 2:
+        for m in range(nm):
+            sol[m] = rhs[m] / kb[m]
+        C = cbuf[: nb * nb].reshape((nb, nb))
+        for j in range(nb):
+            zj = ZOn[j]
+            ty = 0.0
+            for m in range(nm):
+                ty += zj[m] * sol[m]
+            t[j] = ty
+            for k in range(nb):
+                pk = PhiOn[k]
+                c = 0.0
+                for m in range(nm):
+                    c += zj[m] * pk[m] * ikb[m]
+                C[j, k] = c
+            C[j, j] += 1.0
+        _gauss_solve(C, t[:nb], acc[:nb])
+        for m in range(nm):
+            f = 0.0
+            for j in range(nb):
+                f += PhiOn[j, m] * acc[j]
+            sol[m] -= f / kb[m]
+        return 2
+    fell_back = False
+    sweeps = 0
+    if strategy == 3:
+        for m in range(nm):
+            sol[m] = rhs[m] / kb[m]
+        change_before = np.inf
+        while True:
+            sweeps += 1
+            for j in range(nb):
+                zj = ZOn[j]
+                tz = 0.0
+                for m in range(nm):
+                    tz += zj[m] * sol[m]
+                t[j] = tz
+            for m in range(nm):
+                acc[m] = rhs[m]
+            for j in range(nb):
+                pj = PhiOn[j]
+                tj = t[j]
+                for m in range(nm):
+                    acc[m] -= pj[m] * tj
+            change = 0.0
+            size = 0.0
+            for m in range(nm):
+                new = acc[m] / kb[m]
+                change = max(change, abs(new - sol[m]))
+                size = max(size, abs(new))
+                sol[m] = new
+            if change <= _SWEEP_TOLERANCE * size:
+                return 3 + sweeps
+            if (sweeps >= 2 and not change <= _CONTRACTION_LIMIT * change_before) or sweeps >= _MAX_SWEEPS:
+                fell_back = True
+                break
+            change_before = change
+    # direct: K̂_B + Σ_c φ_c ⊗ (Y E)_c as one matrix product (BLAS)
+    np.dot(PhiOn[:nb].T, ZOn[:nb], L)
+    for m in range(nm):
+        L[m, m] += kb[m]
+        acc[m] = rhs[m]
+    _gauss_solve(L, acc[:nm], sol)
+    return -(3 + sweeps) if fell_back else 1
 
 
 @numba.njit(**_JIT)
@@ -600,7 +790,7 @@ def _setup(inp: KernelInputs) -> _Setup:
     -------
     tuple
         ``(q, qd, qdd, Z, Zd, Zdd, P, iters, z, zd, zdd, phi, dphi, onb, rr, rs, vc, u,
-        ud, Zm, b, tmp, rhs, hq, kb)`` (legend at the top of the module).
+        ud, Zm, b, tmp, rhs, hq, kb, cell)`` (legend at the top of the module).
     """
     omega, zeta, a = inp.omega, inp.zeta, inp.a
     nm = omega.size
@@ -625,8 +815,9 @@ def _setup(inp: KernelInputs) -> _Setup:
     rhs = np.zeros(nm)
     hq = np.zeros(nm)
     kb = omega * omega + a[0] + a[1] * 2.0 * zeta * omega
+    cell = np.full(NC, -1, dtype=np.int64)
 
-    _kinematics(0, inp, phi, dphi, onb, rr, rs, vc)
+    _kinematics(0, inp, phi, dphi, onb, rr, rs, vc, cell)
     _initial_state(inp, phi, dphi, onb, rr, rs, vc, q, qdd, z, zd, zdd, P, u, ud, tmp, Zm)
     if inp.store_vehicle:
         _store(0, V, inp.active, inp.dof_ptr, z, zd, zdd, Z, Zd, Zdd)
@@ -656,14 +847,19 @@ def _setup(inp: KernelInputs) -> _Setup:
         rhs,
         hq,
         kb,
+        cell,
     )
 
 
 @numba.njit(**_JIT)
-def _coupled_kernel(inp: KernelInputs) -> Histories:
-    """The ``coupled`` method (TVDUM): one condensed modal solve per step, no iteration.
+def _coupled_kernel(inp: KernelInputs, modal_solve: int) -> Histories:
+    """The ``coupled`` method (TVDUM): one condensed modal solve per step, no iteration
+    between bridge and vehicles.
 
-    Returns ``(q, qd, qdd, Z, Zd, Zdd, P, iters)`` (legend at the top of the module).
+    ``modal_solve`` is how each step's modal equations are solved (:data:`MODAL_SOLVES`).
+    Returns ``(q, qd, qdd, Z, Zd, Zdd, P, iters)`` (legend at the top of the module), where
+    ``iters`` holds each step's modal-solve diagnostic (:func:`_modal_solve`; 0 with no
+    contact on the deck).
     """
     (
         q,
@@ -685,12 +881,13 @@ def _coupled_kernel(inp: KernelInputs) -> Histories:
         vc,
         u,
         ud,
-        Zm,
+        _Zm,
         b,
         tmp,
         rhs,
         hq,
         kb,
+        cell,
     ) = _setup(inp)
     a, omega, zeta, active, store_vehicle = inp.a, inp.omega, inp.zeta, inp.active, inp.store_vehicle
     dof_ptr, con_ptr, mat_ptr, cmat_ptr, amat_ptr = (
@@ -713,9 +910,13 @@ def _coupled_kernel(inp: KernelInputs) -> Histories:
     sol = np.zeros(nm)
     PhiOn = np.zeros((NC, nm))
     ZOn = np.zeros((NC, nm))
+    cbuf = np.zeros(NC * NC)
+    ikb = 1.0 / kb
+    tw = np.zeros(NC)
+    acc = np.zeros(max(NC, nm))
 
     for n in range(1, inp.n_steps):
-        _kinematics(n, inp, phi, dphi, onb, rr, rs, vc)
+        _kinematics(n, inp, phi, dphi, onb, rr, rs, vc, cell)
         _bridge_history(n, q, qd, qdd, a, zeta, omega, hq, rhs)
         nb = 0  # contacts on the deck this step, gathered in PhiOn and ZOn
         for i in range(V):
@@ -742,13 +943,11 @@ def _coupled_kernel(inp: KernelInputs) -> Histories:
                 e = ck[c] * rr[c] + cc[c] * vc[c] * rs[c]
                 if onb[c]:
                     any_on = True
-                    ph = 0.0
                     kk = ck[c] + a[1] * cc[c]
                     cv = cc[c] * vc[c]
                     for m in range(nm):
-                        ph += phi[c, m] * hq[m]
                         Em[c, m] = kk * phi[c, m] + cv * dphi[c, m]
-                    e += cc[c] * ph
+                    e += cc[c] * _dot(phi[c], hq)
                 e0[c] = e
             if not any_on:
                 continue
@@ -758,25 +957,21 @@ def _coupled_kernel(inp: KernelInputs) -> Histories:
                 pc = p0[c]
                 for cp in range(c0, c1):
                     pc += Yf[co + (c - c0) * nc + (cp - c0)] * e0[cp]
+                zrow = ZOn[nb]
                 for m in range(nm):
                     rhs[m] -= phi[c, m] * pc
-                    Zm[c, m] = 0.0
+                    PhiOn[nb, m] = phi[c, m]
+                    zrow[m] = 0.0
                 for cp in range(c0, c1):
                     if onb[cp]:
                         y = Yf[co + (c - c0) * nc + (cp - c0)]
                         for m in range(nm):
-                            Zm[c, m] += y * Em[cp, m]
-                for m in range(nm):
-                    PhiOn[nb, m] = phi[c, m]
-                    ZOn[nb, m] = Zm[c, m]
+                            zrow[m] += y * Em[cp, m]
                 nb += 1
         if nb > 0:
-            # K̂_B + Σ_c φ_c ⊗ (Y E)_c as one matrix product (BLAS)
-            np.dot(PhiOn[:nb].T, ZOn[:nb], L)
-            for m in range(nm):
-                L[m, m] += kb[m]
-            _gauss_solve(L, rhs, sol)
+            iters[n] = _modal_solve(modal_solve, nb, PhiOn, ZOn, kb, ikb, rhs, sol, L, cbuf, tw, acc)
         else:
+            iters[n] = 0
             for m in range(nm):
                 sol[m] = rhs[m] / kb[m]
         for m in range(nm):
@@ -794,8 +989,7 @@ def _coupled_kernel(inp: KernelInputs) -> Histories:
             for c in range(c0, c1):
                 e = e0[c]
                 if onb[c]:
-                    for m in range(nm):
-                        e += Em[c, m] * sol[m]
+                    e += _dot(Em[c], sol)
                 ev[c] = e
             for c in range(c0, c1):
                 pc = p0[c]
@@ -842,6 +1036,7 @@ def _iterative_kernel(inp: KernelInputs, tolerance: float, max_iterations: int) 
         rhs,
         hq,
         kb,
+        cell,
     ) = _setup(inp)
     a, omega, zeta, active, store_vehicle = inp.a, inp.omega, inp.zeta, inp.active, inp.store_vehicle
     dof_ptr, con_ptr, mat_ptr, amat_ptr = inp.dof_ptr, inp.con_ptr, inp.mat_ptr, inp.amat_ptr
@@ -859,7 +1054,7 @@ def _iterative_kernel(inp: KernelInputs, tolerance: float, max_iterations: int) 
     qk = np.zeros(nm)
 
     for n in range(1, inp.n_steps):
-        _kinematics(n, inp, phi, dphi, onb, rr, rs, vc)
+        _kinematics(n, inp, phi, dphi, onb, rr, rs, vc, cell)
         _bridge_history(n, q, qd, qdd, a, zeta, omega, hq, rhs)
         for m in range(nm):
             qk[m] = q[n - 1, m]  # first estimate: the deck as it was at t_n

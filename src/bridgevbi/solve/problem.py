@@ -84,6 +84,9 @@ class SolverResult:
     wall_time : float [s] spent in the kernel
     converged : (n_t,) bool, whether the step met the iterative method's tolerance (all
         true for the non-iterative methods)
+    modal_solves : dict, optional
+        The coupled method's count of steps by how their modal equations were solved
+        (:func:`bridgevbi.solve.solvers.modal_solve_counts`); None for the other methods.
     """
 
     q: FloatArray
@@ -96,3 +99,4 @@ class SolverResult:
     iterations: IntArray
     wall_time: float
     converged: BoolArray | None = None
+    modal_solves: dict[str, int] | None = None

@@ -20,10 +20,16 @@ are chosen by name from :data:`SOLVERS`:
 
         [K̂_B + Σ_c φ_c ⊗ (Y E)_c] q_{n+1} = b_B − Σ_c φ_c (p0 + Y e0)_c                   (2)
 
-    an N_modes × N_modes solve whatever the traffic; Y_i and K̂_i⁻¹ are computed once per
-    vehicle, so a step costs O(N_contacts·N_modes² + N_modes³) and grows linearly with the
-    number of vehicles on the bridge.  The result is the same as solving the full coupled
-    system (exact static condensation of the vehicle DOFs).
+    an N_modes × N_modes system whatever the traffic; Y_i and K̂_i⁻¹ are computed once per
+    vehicle.  Assembled and eliminated, a step would cost O(N_contacts·N_modes² +
+    N_modes³); the kernel instead solves (2) by Woodbury's identity when the contacts on
+    the deck are few (an N_contacts × N_contacts system) and otherwise by a matrix-free
+    iteration on the diagonal K̂_B, which dominates for any time step that resolves the
+    vehicles (direct solve as the fallback), so that a step costs O(N_contacts·N_modes)
+    times a few sweeps (or times N_contacts for Woodbury) and grows with the vehicles on
+    the bridge and the modes, not with the modes cubed.  The result is
+    the same as solving the full coupled system (exact static condensation of the vehicle
+    DOFs).
 ``iterative``
     The separated method the TVDUM paper compares with: at every step the vehicles are
     solved for the current estimate of the deck displacement under their wheels, the
@@ -49,7 +55,13 @@ from typing import Any, TypeAlias, TypeVar
 import numpy as np
 from numpy.typing import NDArray
 
-from bridgevbi.solve.kernels import Histories, KernelInputs, _coupled_kernel, _iterative_kernel
+from bridgevbi.solve.kernels import (
+    MODAL_SOLVES,
+    Histories,
+    KernelInputs,
+    _coupled_kernel,
+    _iterative_kernel,
+)
 from bridgevbi.solve.newmark import NewmarkParameters
 from bridgevbi.solve.problem import FloatArray, IntArray, Problem, SolverResult
 from bridgevbi.vehicles.model import VehicleModel
@@ -191,7 +203,7 @@ def _run(
     newmark: NewmarkParameters,
     models: Sequence[VehicleModel],
     store_vehicle: bool,
-    *extra: float,
+    *extra: float | int,
 ) -> SolverResult:
     inputs = kernel_inputs(problem, newmark, models, store_vehicle)
     start = _time.perf_counter()
@@ -200,15 +212,51 @@ def _run(
     return SolverResult(*out, wall_time=wall, converged=np.ones(int(problem.n_steps), dtype=bool))
 
 
+def modal_solve_counts(diagnostic: IntArray) -> dict[str, int]:
+    """How the steps' modal equations were solved, from the coupled kernel's diagnostic.
+
+    Returns the number of steps with no contact on the deck (``none``), solved directly
+    (``direct``), by Woodbury (``woodbury``), by the matrix-free iteration (``iteration``)
+    or handed from the iteration to the direct solve (``fallback``), and the iteration's
+    sweeps in all (``sweeps``); the first step (the static equilibrium) is not counted.
+    """
+    d = np.asarray(diagnostic[1:])
+    return {
+        "none": int(np.count_nonzero(d == 0)),
+        "direct": int(np.count_nonzero(d == 1)),
+        "woodbury": int(np.count_nonzero(d == 2)),
+        "iteration": int(np.count_nonzero(d >= 3)),
+        "fallback": int(np.count_nonzero(d < 0)),
+        "sweeps": int(np.sum(np.abs(d[np.abs(d) >= 3]) - 3)),
+    }
+
+
 def solve_coupled(
     problem: Problem,
     models: Sequence[VehicleModel],
     newmark: NewmarkParameters = NewmarkParameters(),
     store_vehicle: bool = True,
+    modal_solve: str = "auto",
     **_: Any,
 ) -> SolverResult:
-    """Fully coupled, non-iterative condensed Newmark integration (TVDUM)."""
-    return _run(_coupled_kernel, problem, newmark, models, store_vehicle)
+    """Fully coupled, non-iterative condensed Newmark integration (TVDUM).
+
+    ``modal_solve`` names how each step's condensed modal equations (eq. 2) are solved
+    (:data:`bridgevbi.solve.kernels.MODAL_SOLVES`): ``auto`` (default) takes Woodbury's
+    identity when few contacts are on the deck and the matrix-free iteration otherwise,
+    with the direct solve as its fallback; ``direct``, ``woodbury`` and ``iteration``
+    (still with the fallback) force one.  All give the same result to round-off.
+    """
+    try:
+        code = MODAL_SOLVES[modal_solve]
+    except KeyError:
+        raise ValueError(f"modal_solve must be one of {sorted(MODAL_SOLVES)}, got {modal_solve!r}") from None
+    result = _run(_coupled_kernel, problem, newmark, models, store_vehicle, code)
+    return replace(
+        result,
+        iterations=np.ones_like(result.iterations),
+        modal_solves=modal_solve_counts(result.iterations),
+    )
 
 
 def solve_iterative(
