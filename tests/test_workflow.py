@@ -8,6 +8,7 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 import xarray as xr
 import yaml
@@ -107,6 +108,11 @@ def test_roughness_stage_and_seeds(tiny_study):
     assert "samples/s" in log
     timing = (tiny_study / "tables" / "solve_timing.md").read_text()
     assert "throughput" in timing and "samples/s" in timing
+    # the study timing table: one row per job of the run (every rule's benchmark file)
+    study = pd.read_csv(tiny_study / "tables" / "study_timing.csv", index_col="job")
+    assert {"design", "solve", "tables", "figures"} <= set(study.index)
+    assert (study["wall_s"] > 0).all()
+    assert "study wall / (kernel time / cores)" in (tiny_study / "tables" / "study_timing.md").read_text()
 
 
 @pytest.mark.slow

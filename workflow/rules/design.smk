@@ -14,6 +14,8 @@ rule design:
         traffic=list(TRAFFIC),
     conda:
         "../envs/bridgevbi.yaml"
+    benchmark:
+        f"{RESULTS}/benchmarks/design.tsv"
     log:
         f"{RESULTS}/logs/design.log",
     script:

@@ -10,6 +10,8 @@ rule events:
         events=lambda wc: canonical(TRAFFIC[wc.traffic]["events"]),
     conda:
         "../envs/bridgevbi.yaml"
+    benchmark:
+        f"{RESULTS}/benchmarks/events/{{bridge}}_{{traffic}}.tsv"
     log:
         f"{RESULTS}/logs/events/{{bridge}}_{{traffic}}.log",
     script:

@@ -5,6 +5,8 @@ rule modal:
         bridge=lambda wc: canonical(BRIDGES[wc.bridge]),
     conda:
         "../envs/bridgevbi.yaml"
+    benchmark:
+        f"{RESULTS}/benchmarks/modal/{{bridge}}.tsv"
     log:
         f"{RESULTS}/logs/modal/{{bridge}}.log",
     script:

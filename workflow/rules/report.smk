@@ -14,6 +14,8 @@ rule tables:
         heavy_event_quantile=config["heavy_event_quantile"],
     conda:
         "../envs/bridgevbi.yaml"
+    benchmark:
+        f"{RESULTS}/benchmarks/tables.tsv"
     log:
         f"{RESULTS}/logs/tables.log",
     script:
@@ -40,7 +42,34 @@ rule figures:
         heavy_event_quantile=config["heavy_event_quantile"],
     conda:
         "../envs/bridgevbi.yaml"
+    benchmark:
+        f"{RESULTS}/benchmarks/figures.tsv"
     log:
         f"{RESULTS}/logs/figures.log",
     script:
         "../scripts/figures.py"
+
+
+rule study_timing:
+    # runs last (its inputs are every other stage's outputs) and reads the benchmark file
+    # Snakemake writes for each job of the study
+    input:
+        samples=f"{RESULTS}/samples.nc",
+        tables=rules.tables.output,
+        figures=rules.figures.output,
+    output:
+        report(
+            expand(f"{RESULTS}/tables/study_timing.{{ext}}", ext=("csv", "md")),
+            caption="../report/study_timing.rst",
+            category="Performance",
+        ),
+    params:
+        benchmarks=all_benchmarks(),
+        stem=lambda wc, output: output[0].removesuffix(".csv"),
+        cores=workflow.cores,
+    conda:
+        "../envs/bridgevbi.yaml"
+    log:
+        f"{RESULTS}/logs/study_timing.log",
+    script:
+        "../scripts/study_timing.py"

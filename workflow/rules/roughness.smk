@@ -11,6 +11,8 @@ rule roughness:
                                                  "roughness_realizations")}),
     conda:
         "../envs/bridgevbi.yaml"
+    benchmark:
+        f"{RESULTS}/benchmarks/roughness/{{bridge}}.tsv"
     log:
         f"{RESULTS}/logs/roughness/{{bridge}}.log",
     script:

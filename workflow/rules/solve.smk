@@ -17,6 +17,8 @@ rule solve:
     threads: workflow.cores
     conda:
         "../envs/bridgevbi.yaml"
+    benchmark:
+        f"{RESULTS}/benchmarks/solve.tsv"
     log:
         f"{RESULTS}/logs/solve.log",
     script:

@@ -17,6 +17,8 @@ rule traffic:
         n_streams=len(TRAFFIC),
     conda:
         "../envs/bridgevbi.yaml"
+    benchmark:
+        f"{RESULTS}/benchmarks/traffic/{{traffic}}.tsv"
     log:
         f"{RESULTS}/logs/traffic/{{traffic}}.log",
     script:

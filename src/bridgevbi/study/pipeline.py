@@ -41,6 +41,7 @@ import xarray as xr
 
 from bridgevbi.errors import OutputError, ScenarioError
 from bridgevbi.io import write_netcdf_atomic, write_text_atomic
+from bridgevbi.study import run_timing
 from bridgevbi.study.chunks import combine_histories
 from bridgevbi.study.design import Design, deck_extent, deck_length
 from bridgevbi.study.roughness import realizations, road_extent
@@ -563,6 +564,26 @@ def tables_stage(
         name: tables.write_table(frames[name], outputs[name], markdown=markdown.get(name), metadata=metadata)
         for name in TABLES
     }
+
+
+def study_timing_stage(benchmarks: dict, samples_path, stem, cores: int) -> tuple[Path, Path]:
+    """Write the study's timing table (:mod:`bridgevbi.study.run_timing`) to ``stem``.csv
+    and ``stem``.md: every job of the last run from its Snakemake benchmark file and the
+    ratio of the study's wall time to its kernel time per core."""
+    with xr.open_dataset(samples_path) as samples:
+        kernel = float(samples.attrs.get("kernel_time_s", np.nan))
+        computed = int(samples.attrs.get("n_samples_computed", -1))
+    table, summary = run_timing.study_timing(benchmarks, kernel, cores, samples_computed=computed)
+    csv_path = write_text_atomic(f"{stem}.csv", table.to_csv())
+    md_path = write_text_atomic(f"{stem}.md", run_timing.study_timing_markdown(table, summary))
+    logging.info(
+        "study wall %.1f s, kernel %.2f core-s on %d cores: wall / (kernel / cores) = %.2f",
+        summary["study_wall_s"],
+        summary["kernel_time_s"],
+        summary["cores"],
+        summary["ratio"],
+    )
+    return csv_path, md_path
 
 
 def figures_stage(
