@@ -1,7 +1,8 @@
 # bridgevbi Monte Carlo DAF study.  One .smk per stage under workflow/rules/, helpers in
 # common.smk, config validated against workflow/schemas/config.schema.yaml.
 #
-#   traffic -> modal -> events -> roughness -> design -> solve (dask) -> samples.nc
+#   traffic -> bridge_events (modal model, events) -> roughness -> design -> solve (dask)
+#   -> samples.nc
 #   -> tables, figures
 #   (`snakemake --cores 2 --report report.html` afterwards collects figures and tables)
 
@@ -14,7 +15,6 @@ if not workflow.overwrite_configfiles:
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/traffic.smk"
-include: "workflow/rules/modal.smk"
 include: "workflow/rules/roughness.smk"
 include: "workflow/rules/events.smk"
 include: "workflow/rules/design.smk"

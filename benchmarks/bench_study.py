@@ -38,8 +38,7 @@ STUDIES = {"default": None, "tvdum": ROOT / "config" / "studies" / "tvdum_three_
 #: What a stage job imports before it works (the modules of its workflow script).
 STAGE_IMPORTS = {
     "traffic": "bridgevbi.study.pipeline, bridgevbi.traffic.sampler",
-    "modal": "bridgevbi.study.pipeline, bridgevbi.bridge.beam",
-    "events": "bridgevbi.study.pipeline",
+    "bridge_events": "bridgevbi.study.pipeline, bridgevbi.bridge.beam",
     "roughness": "bridgevbi.study.pipeline",
     "design": "bridgevbi.study.pipeline",
     "solve": "bridgevbi.study.pipeline",

@@ -68,8 +68,7 @@ def all_roughness(wildcards=None):
 def all_benchmarks(wildcards=None):
     """Snakemake's benchmark file of every job of the study, by job label."""
     jobs = {f"traffic {t}": f"{RESULTS}/benchmarks/traffic/{t}.tsv" for t in TRAFFIC}
-    jobs.update({f"modal {b}": f"{RESULTS}/benchmarks/modal/{b}.tsv" for b in BRIDGES})
-    jobs.update({f"events {b} {t}": f"{RESULTS}/benchmarks/events/{b}_{t}.tsv" for b in BRIDGES for t in TRAFFIC})
+    jobs.update({f"bridge_events {b}": f"{RESULTS}/benchmarks/bridge_events/{b}.tsv" for b in BRIDGES})
     jobs.update({f"roughness {b}": f"{RESULTS}/benchmarks/roughness/{b}.tsv" for b in BRIDGES})
     for stage in ("design", "solve", "tables", "figures"):
         jobs[stage] = f"{RESULTS}/benchmarks/{stage}.tsv"

@@ -56,6 +56,7 @@ __all__ = [
     "TABLES",
     "TIMING_FIELDS",
     "WIM_OPTIONS",
+    "bridge_events_stage",
     "bridge_scenario_section",
     "deck_extent",
     "deck_length",
@@ -67,7 +68,9 @@ __all__ = [
     "roughness_stage",
     "solve_stage",
     "stage_errors",
+    "stage_log",
     "study_lanes",
+    "study_timing_stage",
     "tables_stage",
     "timing_markdown",
     "traffic_seed",
@@ -340,6 +343,57 @@ def events_stage(
         )
     write_frame(summary, summary_output)
     return write_frame(vehicles, output)
+
+
+@contextmanager
+def stage_log(log_path):
+    """The part of a job that writes ``log_path``: the package's log records (``logging``)
+    go to that file while the block runs, and bad input ends the job there as
+    :func:`stage_errors` says.  Lets one job run several stages, each with its own log."""
+    handler = logging.FileHandler(log_path, encoding="utf-8")
+    handler.setFormatter(logging.Formatter("%(asctime)s %(message)s"))
+    root = logging.getLogger()
+    level = root.level
+    root.addHandler(handler)
+    root.setLevel(logging.INFO)
+    try:
+        with stage_errors(log_path):
+            yield
+    finally:
+        root.removeHandler(handler)
+        root.setLevel(level)
+        handler.close()
+
+
+def bridge_events_stage(
+    bridge: dict, modal_output, modal_log, streams: list[dict], lead_in_length=50.0, base_dir="."
+) -> list[Path]:
+    """The modal model of one bridge and the events of every traffic stream on it, in one
+    job: :func:`modal_stage`, then :func:`events_stage` per stream, each part logging to its
+    own file.  The parts are small (a second or less each), and a job of their own cost
+    about a second of interpreter start and imports apiece.
+
+    ``streams`` lists, per stream, ``{"name", "traffic", "events", "summary", "config",
+    "log"}``: the stream's traffic file, the two outputs, its ``events`` config entry and
+    its log file.  Returns the paths written (modal file first)."""
+    with stage_log(modal_log):
+        written = [modal_stage(bridge, modal_output, base_dir=base_dir)]
+        logging.info("wrote %s", written[0])
+    for st in streams:
+        with stage_log(st["log"]):
+            written.append(
+                events_stage(
+                    st["traffic"],
+                    modal_output,
+                    st["events"],
+                    st["summary"],
+                    lead_in_length=lead_in_length,
+                    events=st["config"],
+                    stream=st["name"],
+                )
+            )
+            logging.info("wrote %s", written[-1])
+    return written
 
 
 def design_stage(
