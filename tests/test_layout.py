@@ -30,7 +30,8 @@ DEFERRED = {
     "bridgevbi.traffic.table": "pyarrow, only for Parquet files",
     "bridgevbi.traffic.vehicles": "numba (smoothing), only for automaton trajectories",
     "bridgevbi.study.cluster": "dask/distributed, only for a parallel solve",
-    "bridgevbi.study.runner": "distributed, only for a parallel solve",
+    "bridgevbi.study.runner": "distributed, only for a parallel solve; the engine (numba, the "
+    "kernels, through bridgevbi.study.lean), only when a chunk is solved",
     "bridgevbi.study.roughness": "scipy.signal, only for the periodogram check",
     "bridgevbi.study.pipeline": "scipy.stats (sampler, tables), matplotlib (figures), "
     "scipy.linalg (beam): each stage job loads only its own",

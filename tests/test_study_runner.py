@@ -72,17 +72,20 @@ def stored(ds, path):
 
 
 class Counter:
-    """Wraps bridgevbi.simulate (in-process runs) and counts the calls."""
+    """Wraps the study's per-sample simulation (bridgevbi.study.lean.solve_sample;
+    in-process runs) and counts the calls."""
 
     def __init__(self, monkeypatch, fail_at=None, exc=KeyboardInterrupt):
-        self.calls, self.fail_at, self.exc, self.real = 0, fail_at, exc, bridgevbi.simulate
-        monkeypatch.setattr(bridgevbi, "simulate", self)
+        from bridgevbi.study import lean
 
-    def __call__(self, scenario, rng=None):
+        self.calls, self.fail_at, self.exc, self.real = 0, fail_at, exc, lean.solve_sample
+        monkeypatch.setattr(lean, "solve_sample", self)
+
+    def __call__(self, scenario, rng=None, cache=None):
         self.calls += 1
         if self.calls == self.fail_at:
             raise self.exc()
-        return self.real(scenario, rng=rng)
+        return self.real(scenario, rng=rng, cache=cache)
 
 
 def leftovers(path):

@@ -7,6 +7,12 @@ motion (:mod:`bridgevbi.vehicles.kinematics`), the road (:mod:`bridgevbi.road.pr
 time integration (:mod:`bridgevbi.solve.solvers`) and the response recovery
 (:mod:`bridgevbi.solve.recovery`).  This module only wires them together and labels the
 result; it writes nothing.
+
+``simulate`` = :func:`prepare` (:func:`event_setup`, what the scenario determines before its
+road, then :func:`prepare_road`) → :func:`solve` → :func:`to_dataset`.  A Monte Carlo study
+(:mod:`bridgevbi.study.lean`) uses the same pieces without the Dataset: the set-up shared by
+the samples of one event, :func:`event_responses` (the deck responses and the static
+response it can reuse), :func:`event_dafs` and, for a kept history, :func:`deck_history`.
 """
 
 from __future__ import annotations
@@ -32,8 +38,10 @@ from bridgevbi.solve.newmark import NewmarkParameters
 from bridgevbi.solve.problem import Problem, SolverResult
 from bridgevbi.solve.recovery import (
     NEGLIGIBLE_STATIC,
+    StaticResponse,
     bridge_responses,
     contact_positions,
+    deck_responses,
     dynamic_amplification,
 )
 from bridgevbi.solve.solvers import SOLVERS
@@ -42,6 +50,7 @@ from bridgevbi.vehicles.kinematics import activity, exit_time, kinematics_from_s
 from bridgevbi.vehicles.model import VehicleModel, as_moving_forces
 
 FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
 
 #: Extra road [m] beyond the approach ends so that every axle of an active vehicle is on it.
 _ROAD_MARGIN = 1.0
@@ -78,10 +87,73 @@ class PreparedEvent:
     road: RoadProfile
 
 
+@dataclass(frozen=True)
+class EventSetup:
+    """What a scenario determines before its road: the bridge, the vehicles, their motion
+    and the time grid (the first part of :func:`prepare`, :func:`event_setup`).
+
+    The samples of a study that share a traffic event and differ only in the road
+    roughness (its class, realization or seed) have the same set-up; :func:`prepare_road`
+    adds the road of each.
+
+    Attributes (V vehicles, C contacts in all, n_t time steps)
+    ----------
+    bridge : ModalBridge; spans : list of float [m] or None (an imported modal model)
+    models : the V vehicle models (moving forces for ``method: moving_force``)
+    lanes : V lane indices; lane_out : output lane; n_lanes : lanes of the bridge model
+    method : str; newmark : NewmarkParameters
+    time_step : float [s]; time : (n_t,) [s]
+    front_position, front_velocity : (n_t, V) [m], [m/s]; direction : (V,) ±1
+    active : (n_t, V) bool; lengths : (V,) [m]
+    enter, leave : x [m] where the vehicles start and stop being simulated
+    dof_ptr, con_ptr : (V+1,) offsets of each vehicle's DOFs and contacts
+    contact_lane : (C,) lane of each contact
+    """
+
+    bridge: ModalBridge
+    spans: list[float] | None
+    models: list[VehicleModel]
+    lanes: list[int]
+    lane_out: int
+    n_lanes: int
+    method: str
+    newmark: NewmarkParameters
+    time_step: float
+    time: FloatArray
+    front_position: FloatArray
+    front_velocity: FloatArray
+    direction: FloatArray
+    active: NDArray[np.bool_]
+    lengths: FloatArray
+    enter: float
+    leave: float
+    dof_ptr: NDArray[np.int64]
+    con_ptr: NDArray[np.int64]
+    contact_lane: NDArray[np.int_]
+
+
 def prepare(scenario: dict[str, Any] | str | Path, rng: np.random.Generator | None = None) -> PreparedEvent:
-    """Read, check and assemble a scenario (everything but the time integration)."""
+    """Read, check and assemble a scenario (everything but the time integration):
+    :func:`event_setup`, then :func:`prepare_road`."""
     sc = Scenario.load(scenario)
-    base, vehicles, solver, output = sc.base_dir, sc.vehicles, sc.solver, sc.output
+    return prepare_road(event_setup(sc), sc, rng)
+
+
+def event_setup(sc: Scenario) -> EventSetup:
+    """Check and assemble what a loaded scenario determines before its road.
+
+    Parameters
+    ----------
+    sc : Scenario
+        The loaded scenario.
+
+    Returns
+    -------
+    EventSetup
+        The bridge, vehicles, motions and time grid; the road roughness and the seed play
+        no part.
+    """
+    vehicles, solver, output = sc.vehicles, sc.solver, sc.output
     method = solver.method
     lanes = list(sc.lanes)
     lane_out = output.lane
@@ -92,7 +164,7 @@ def prepare(scenario: dict[str, Any] | str | Path, rng: np.random.Generator | No
         )
         checks.check_beam_plausibility(sc.bridge)
     try:
-        bridge, spans = build_bridge(sc.bridge, base, n_lanes, output.stations)
+        bridge, spans = build_bridge(sc.bridge, sc.base_dir, n_lanes, output.stations)
     except ScenarioError as exc:
         if exc.key != "vehicles[].lane":
             raise
@@ -109,7 +181,6 @@ def prepare(scenario: dict[str, Any] | str | Path, rng: np.random.Generator | No
     )
     lengths = np.array([m.length for m in models])
 
-    road_spec = dict(sc.road)
     approach = sc.approach_length
     enter, leave = bridge.start - approach, bridge.end + approach
     checks.check_vehicles_apart(
@@ -192,13 +263,64 @@ def prepare(scenario: dict[str, Any] | str | Path, rng: np.random.Generator | No
     direction = np.array([k.direction for k in kin], dtype=float)
     active = activity(xf, direction, lengths, enter, leave)
     checks.check_deck_loaded(xf, direction, lengths, bridge.start, bridge.end, dt)
-    checks.check_feature_crossing(road_spec.get("features"), [float(np.abs(vf).max(initial=0.0))], dt)
+    checks.check_feature_crossing(sc.road.get("features"), [float(np.abs(vf).max(initial=0.0))], dt)
 
+    con_ptr = np.concatenate([[0], np.cumsum([m.n_contacts for m in models])]).astype(np.int64)
+    dof_ptr = np.concatenate([[0], np.cumsum([m.n_dof for m in models])]).astype(np.int64)
+    contact_lane = np.repeat(lanes, [m.n_contacts for m in models])
+    return EventSetup(
+        bridge=bridge,
+        spans=spans,
+        models=models,
+        lanes=lanes,
+        lane_out=lane_out,
+        n_lanes=n_lanes,
+        method=method,
+        newmark=newmark,
+        time_step=dt,
+        time=time,
+        front_position=xf,
+        front_velocity=vf,
+        direction=direction,
+        active=active,
+        lengths=lengths,
+        enter=enter,
+        leave=leave,
+        dof_ptr=dof_ptr,
+        con_ptr=con_ptr,
+        contact_lane=contact_lane,
+    )
+
+
+def prepare_road(setup: EventSetup, sc: Scenario, rng: np.random.Generator | None = None) -> PreparedEvent:
+    """An event's road on its set-up, and the solver input of both.
+
+    Parameters
+    ----------
+    setup : EventSetup
+        :func:`event_setup` of ``sc``, or of a scenario that differs from ``sc`` only in the
+        road roughness and the seed (another sample of the same traffic event).
+    sc : Scenario
+        The loaded scenario whose road is built.
+    rng : numpy.random.Generator, optional
+        Source of the road roughness; default ``default_rng(SeedSequence(sc.seed))``.
+
+    Returns
+    -------
+    PreparedEvent
+    """
+    bridge, spans, models, output = setup.bridge, setup.spans, setup.models, sc.output
     if rng is None:
         rng = np.random.default_rng(np.random.SeedSequence(sc.seed))
-    margin = float(lengths.max()) + _ROAD_MARGIN
+    margin = float(setup.lengths.max()) + _ROAD_MARGIN
     road = build_road_profile(
-        road_spec, n_lanes, enter - margin, leave + margin, rng, base_dir=base, key="road"
+        dict(sc.road),
+        setup.n_lanes,
+        setup.enter - margin,
+        setup.leave + margin,
+        rng,
+        base_dir=sc.base_dir,
+        key="road",
     )
 
     stations = np.asarray(
@@ -210,12 +332,9 @@ def prepare(scenario: dict[str, Any] | str | Path, rng: np.random.Generator | No
         )
     bridge.check_stations(stations, output.recovery, default=output.stations is None)
 
-    con_ptr = np.concatenate([[0], np.cumsum([m.n_contacts for m in models])]).astype(np.int64)
-    dof_ptr = np.concatenate([[0], np.cumsum([m.n_dof for m in models])]).astype(np.int64)
-    contact_lane = np.repeat(lanes, [m.n_contacts for m in models])
     problem = Problem(
-        time_step=dt,
-        n_steps=n_steps,
+        time_step=setup.time_step,
+        n_steps=int(setup.time.size),
         grid_x=bridge.x,
         mode_shape=np.ascontiguousarray(bridge.mode_shape),
         mode_slope=np.ascontiguousarray(bridge.mode_slope),
@@ -224,20 +343,31 @@ def prepare(scenario: dict[str, Any] | str | Path, rng: np.random.Generator | No
         road_x0=float(road.x[0]),
         road_dx=float(road.dx),
         road_elevation=np.ascontiguousarray(road.elevation),
-        lane=np.asarray(lanes, dtype=np.int64),
-        front_position=xf,
-        front_velocity=vf,
-        direction=direction,
-        active=active,
-        dof_ptr=dof_ptr,
-        con_ptr=con_ptr,
+        lane=np.asarray(setup.lanes, dtype=np.int64),
+        front_position=setup.front_position,
+        front_velocity=setup.front_velocity,
+        direction=setup.direction,
+        active=setup.active,
+        dof_ptr=setup.dof_ptr,
+        con_ptr=setup.con_ptr,
         contact_offset=np.concatenate([m.contact_offset for m in models]),
         contact_stiffness=np.concatenate([m.contact_stiffness for m in models]),
         contact_damping=np.concatenate([m.contact_damping for m in models]),
         static_force=np.concatenate([m.static_contact_force for m in models]),
     )
     return PreparedEvent(
-        sc, bridge, spans, models, problem, time, stations, lane_out, method, newmark, contact_lane, road
+        sc,
+        bridge,
+        spans,
+        models,
+        problem,
+        setup.time,
+        stations,
+        setup.lane_out,
+        setup.method,
+        setup.newmark,
+        setup.contact_lane,
+        road,
     )
 
 
@@ -277,35 +407,140 @@ def simulate(scenario: dict[str, Any] | str | Path, rng: np.random.Generator | N
         contact forces and vehicle responses; units and sign conventions in ``attrs``.
     """
     event = prepare(scenario, rng)
-    solver = event.scenario.solver
-    solve: Callable[..., SolverResult] = SOLVERS[event.method]
-    result = solve(
-        event.problem,
-        event.models,
-        newmark=event.newmark,
-        store_vehicle=event.scenario.output.vehicle_response,
-        tolerance=solver.tolerance,
-        max_iterations=solver.max_iterations,
-    )
+    result = solve(event)
     ds = to_dataset(event, result)
     if event.method == "iterative":
-        cap = int(solver.max_iterations)
         assert result.converged is not None  # the solvers always set it (all true but here)
-        stopped = int(np.count_nonzero(~result.converged))
-        ds.attrs["steps_not_converged"] = stopped
+        ds.attrs["steps_not_converged"] = steps_not_converged(event, result)
         ds["converged"] = (
             "time",
             result.converged,
             {"long_name": "whether the step met the iterative method's tolerance"},
         )
-        if stopped:
-            warn_input(
-                "solver.max_iterations",
-                f"{stopped} of {result.iterations.size} steps stopped at {cap} iterations "
-                f"without meeting the tolerance of {solver.tolerance:g} m "
-                "(the 'converged' variable says which); a larger max_iterations or "
-                "tolerance, or method: coupled, which needs no iteration",
-            )
+    return ds
+
+
+def solve(event: PreparedEvent, store_vehicle: bool | None = None) -> SolverResult:
+    """Integrate a prepared event in time with its scenario's solver settings.
+
+    Parameters
+    ----------
+    event : PreparedEvent
+    store_vehicle : bool, optional
+        Keep the vehicle DOF histories; default the scenario's ``output.vehicle_response``.
+        The bridge and contact-force histories do not depend on it.
+    """
+    solver = event.scenario.solver
+    run: Callable[..., SolverResult] = SOLVERS[event.method]
+    return run(
+        event.problem,
+        event.models,
+        newmark=event.newmark,
+        store_vehicle=event.scenario.output.vehicle_response if store_vehicle is None else store_vehicle,
+        tolerance=solver.tolerance,
+        max_iterations=solver.max_iterations,
+    )
+
+
+def steps_not_converged(event: PreparedEvent, result: SolverResult) -> int:
+    """Steps of an ``iterative`` solve that stopped at ``solver.max_iterations`` without
+    meeting the tolerance; warns (``solver.max_iterations``) when there are any."""
+    solver = event.scenario.solver
+    cap = int(solver.max_iterations)
+    assert result.converged is not None  # the solvers always set it (all true but here)
+    stopped = int(np.count_nonzero(~result.converged))
+    if stopped:
+        warn_input(
+            "solver.max_iterations",
+            f"{stopped} of {result.iterations.size} steps stopped at {cap} iterations "
+            f"without meeting the tolerance of {solver.tolerance:g} m "
+            "(the 'converged' variable says which); a larger max_iterations or "
+            "tolerance, or method: coupled, which needs no iteration",
+        )
+    return stopped
+
+
+def event_responses(
+    event: PreparedEvent, result: SolverResult, static: StaticResponse | None = None
+) -> tuple[dict[str, Any], StaticResponse, IntArray]:
+    """The displacement and bending moment of an event at its stations and their static
+    counterparts, without the labelled Dataset (:func:`bridgevbi.solve.recovery.deck_responses`:
+    the values of :func:`to_dataset`, bit for bit).
+
+    Parameters
+    ----------
+    event, result : PreparedEvent, SolverResult
+    static : StaticResponse, optional
+        The static response of another sample of the same event set-up, reused when its
+        contacts were simulated at the same steps.
+
+    Returns
+    -------
+    responses : dict
+        ``displacement``, ``static_displacement`` [m], ``bending_moment``,
+        ``static_bending_moment`` [N m], arrays (n_t, n_st), and ``recovery``.
+    static : StaticResponse
+    vehicles_on_deck : ndarray (n_t,) int
+        Vehicles with a contact on the deck at each step.
+    """
+    p = event.problem
+    return deck_responses(
+        event.bridge,
+        result,
+        event.stations,
+        event.lane_out,
+        p.front_position,
+        p.direction,
+        p.contact_offset,
+        p.con_ptr,
+        event.contact_lane,
+        p.static_force,
+        method=event.scenario.output.recovery,
+        static=static,
+    )
+
+
+def static_axle_loads(event: PreparedEvent) -> FloatArray:
+    """Static contact force W [N] of each vehicle's axles, shape (V, max axles), NaN
+    where a vehicle has fewer axles (the Dataset's ``static_axle_load``)."""
+    p = event.problem
+    n_ax = max(m.n_contacts for m in event.models)
+    static = np.full((len(event.models), n_ax), np.nan)
+    for i in range(len(event.models)):
+        c0, c1 = p.con_ptr[i], p.con_ptr[i + 1]
+        static[i, : c1 - c0] = p.static_force[c0:c1]
+    return static
+
+
+def deck_history(
+    event: PreparedEvent,
+    result: SolverResult,
+    responses: Mapping[str, Any],
+    daf: Mapping[str, FloatArray],
+    daf_notes: Mapping[str, str],
+) -> xr.Dataset:
+    """The dynamic and static displacement and bending moment histories of an event and
+    its DAFs, as :func:`to_dataset` labels them (same variables, coordinates and attrs;
+    ``steps_not_converged`` for the iterative method), without the rest of the Dataset.
+
+    Parameters
+    ----------
+    event, result : PreparedEvent, SolverResult
+    responses : dict
+        :func:`event_responses` (or :func:`bridgevbi.solve.recovery.bridge_responses`).
+    daf, daf_notes : dict
+        :func:`event_dafs` of ``responses``.
+    """
+    variables = _deck_variables(responses, daf, daf_notes)
+    names = ("displacement", "bending_moment", "static_displacement", "static_bending_moment")
+    data = {name: variables[name] for name in (*names, "daf_displacement", "daf_bending_moment")}
+    data = {k: (dims, np.array(values, copy=True), attrs) for k, (dims, values, attrs) in data.items()}
+    coords = {k: v for k, v in event_coords(event).items() if k in ("time", "station")}
+    ds = xr.Dataset(data, coords=coords)
+    ds.attrs.update(_event_attrs(event, result, responses["recovery"]))
+    if event.method == "iterative":
+        assert result.converged is not None
+        ds.attrs["steps_not_converged"] = int(np.count_nonzero(~result.converged))
     return ds
 
 
@@ -328,61 +563,17 @@ def to_dataset(event: PreparedEvent, result: SolverResult) -> xr.Dataset:
     n_dof = max([m.n_dof for m in event.models] + [0])
     force = np.full((p.n_steps, n_v, n_ax), np.nan)
     pos = np.full((p.n_steps, n_v, n_ax), np.nan)
-    static = np.full((n_v, n_ax), np.nan)
     for i in range(n_v):
         c0, c1 = p.con_ptr[i], p.con_ptr[i + 1]
         force[:, i, : c1 - c0] = result.contact_force[:, c0:c1]
         pos[:, i, : c1 - c0] = positions[:, c0:c1]
-        static[i, : c1 - c0] = p.static_force[c0:c1]
+    static = static_axle_loads(event)
     loss = np.any(force <= 0, axis=0)
 
-    time = event.time
-    coords: dict[str, tuple[Any, ...]] = {
-        "time": ("time", time, {"units": "s"}),
-        "station": ("station", event.stations, {"units": "m", "long_name": "x along the deck"}),
-        "vehicle": ("vehicle", np.arange(n_v)),
-        "axle": ("axle", np.arange(1, n_ax + 1)),
-        "mode": ("mode", np.arange(1, event.bridge.n_modes + 1)),
-    }
-    dims_ts = ("time", "station")
-    daf, daf_notes = _dafs(event, resp)
+    coords = event_coords(event)
+    daf, daf_notes = event_dafs(event, resp)
     data: dict[str, tuple[Any, ...]] = {
-        "displacement": (
-            dims_ts,
-            resp["displacement"],
-            _attrs("m", "vertical deck displacement, upward positive"),
-        ),
-        "velocity": (dims_ts, resp["velocity"], _attrs("m s-1", "vertical deck velocity, upward positive")),
-        "acceleration": (
-            dims_ts,
-            resp["acceleration"],
-            _attrs("m s-2", "vertical deck acceleration, upward positive"),
-        ),
-        "bending_moment": (
-            dims_ts,
-            resp["bending_moment"],
-            _attrs("N m", "bending moment, sagging positive"),
-        ),
-        "static_displacement": (
-            dims_ts,
-            resp["static_displacement"],
-            _attrs("m", "static displacement under the static axle loads at the same positions"),
-        ),
-        "static_bending_moment": (
-            dims_ts,
-            resp["static_bending_moment"],
-            _attrs("N m", "static bending moment under the static axle loads"),
-        ),
-        "daf_displacement": (
-            ("station",),
-            daf["displacement"],
-            _attrs("1", "max|dynamic| / max|static| displacement", daf_notes["displacement"]),
-        ),
-        "daf_bending_moment": (
-            ("station",),
-            daf["bending_moment"],
-            _attrs("1", "max|dynamic| / max|static| bending moment", daf_notes["bending_moment"]),
-        ),
+        **_deck_variables(resp, daf, daf_notes),
         "contact_force": (
             ("time", "vehicle", "axle"),
             force,
@@ -430,30 +621,104 @@ def to_dataset(event: PreparedEvent, result: SolverResult) -> xr.Dataset:
         data["vehicle_velocity"] = (("time", "vehicle", "dof"), zz[1], _attrs("m s-1 or rad s-1", note))
         data["vehicle_acceleration"] = (("time", "vehicle", "dof"), zz[2], _attrs("m s-2 or rad s-2", note))
     ds = xr.Dataset(data, coords=coords)
-    ds.attrs.update(
-        {
-            "title": "bridgevbi single-event simulation",
-            "bridgevbi_version": __version__,
-            "method": event.method,
-            "time_step_s": p.time_step,
-            "newmark_beta": event.newmark.beta,
-            "newmark_gamma": event.newmark.gamma,
-            "n_modes": event.bridge.n_modes,
-            "recovery_displacement": resp["recovery"]["displacement"],
-            "recovery_bending_moment": resp["recovery"]["bending_moment"],
-            "solver_wall_time_s": result.wall_time,
-            "deck_start": event.bridge.start,
-            "deck_end": event.bridge.end,
-            "sign_convention": "vertical displacement, velocity, acceleration positive upward; "
-            "bending moment sagging positive; contact force compression positive",
-            # the scenario as the user gave it, not with the schema's defaults filled in
-            "scenario": json.dumps(event.scenario.given, default=str),
-        }
-    )
+    ds.attrs.update(_event_attrs(event, result, resp["recovery"]))
     return ds
 
 
-def _dafs(event: PreparedEvent, resp: Mapping[str, Any]) -> tuple[dict[str, FloatArray], dict[str, str]]:
+def event_coords(event: PreparedEvent) -> dict[str, tuple[Any, ...]]:
+    """The Dataset's coordinates ``{name: (dims, values, attrs)}``: time [s], station [m],
+    vehicle, axle and mode."""
+    n_v = len(event.models)
+    n_ax = max(m.n_contacts for m in event.models)
+    return {
+        "time": ("time", event.time, {"units": "s"}),
+        "station": ("station", event.stations, {"units": "m", "long_name": "x along the deck"}),
+        "vehicle": ("vehicle", np.arange(n_v)),
+        "axle": ("axle", np.arange(1, n_ax + 1)),
+        "mode": ("mode", np.arange(1, event.bridge.n_modes + 1)),
+    }
+
+
+def _deck_variables(
+    resp: Mapping[str, Any], daf: Mapping[str, FloatArray], daf_notes: Mapping[str, str]
+) -> dict[str, tuple[Any, ...]]:
+    """The deck responses of the Dataset (velocity and acceleration when ``resp`` has them)."""
+    dims_ts = ("time", "station")
+    data: dict[str, tuple[Any, ...]] = {
+        "displacement": (
+            dims_ts,
+            resp["displacement"],
+            _attrs("m", "vertical deck displacement, upward positive"),
+        )
+    }
+    if "velocity" in resp:
+        data["velocity"] = (
+            dims_ts,
+            resp["velocity"],
+            _attrs("m s-1", "vertical deck velocity, upward positive"),
+        )
+    if "acceleration" in resp:
+        data["acceleration"] = (
+            dims_ts,
+            resp["acceleration"],
+            _attrs("m s-2", "vertical deck acceleration, upward positive"),
+        )
+    data.update(
+        {
+            "bending_moment": (
+                dims_ts,
+                resp["bending_moment"],
+                _attrs("N m", "bending moment, sagging positive"),
+            ),
+            "static_displacement": (
+                dims_ts,
+                resp["static_displacement"],
+                _attrs("m", "static displacement under the static axle loads at the same positions"),
+            ),
+            "static_bending_moment": (
+                dims_ts,
+                resp["static_bending_moment"],
+                _attrs("N m", "static bending moment under the static axle loads"),
+            ),
+            "daf_displacement": (
+                ("station",),
+                daf["displacement"],
+                _attrs("1", "max|dynamic| / max|static| displacement", daf_notes["displacement"]),
+            ),
+            "daf_bending_moment": (
+                ("station",),
+                daf["bending_moment"],
+                _attrs("1", "max|dynamic| / max|static| bending moment", daf_notes["bending_moment"]),
+            ),
+        }
+    )
+    return data
+
+
+def _event_attrs(event: PreparedEvent, result: SolverResult, recovery: Mapping[str, str]) -> dict[str, Any]:
+    """The Dataset's attrs."""
+    p = event.problem
+    return {
+        "title": "bridgevbi single-event simulation",
+        "bridgevbi_version": __version__,
+        "method": event.method,
+        "time_step_s": p.time_step,
+        "newmark_beta": event.newmark.beta,
+        "newmark_gamma": event.newmark.gamma,
+        "n_modes": event.bridge.n_modes,
+        "recovery_displacement": recovery["displacement"],
+        "recovery_bending_moment": recovery["bending_moment"],
+        "solver_wall_time_s": result.wall_time,
+        "deck_start": event.bridge.start,
+        "deck_end": event.bridge.end,
+        "sign_convention": "vertical displacement, velocity, acceleration positive upward; "
+        "bending moment sagging positive; contact force compression positive",
+        # the scenario as the user gave it, not with the schema's defaults filled in
+        "scenario": json.dumps(event.scenario.given, default=str),
+    }
+
+
+def event_dafs(event: PreparedEvent, resp: Mapping[str, Any]) -> tuple[dict[str, FloatArray], dict[str, str]]:
     """The DAFs per response and a note on the stations where there is none.
 
     Static scales: W·L for moment, W·max φ₁²/ω₁² for displacement, with W the total static

@@ -36,6 +36,7 @@ The mass-normalisation checks and moment shapes from influence lines are in
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -334,12 +335,30 @@ class ModalBridge:
         """Influence ordinates of ``response`` at ``stations`` for unit downward forces at
         ``positions`` [m], shape (n_pos, n_st): cubic Hermite in the force position where
         the model gives slopes, else linear; zero off the deck."""
+        return self.influence_evaluator(response, lane, stations)(positions)
+
+    def influence_evaluator(
+        self, response: str, lane: int, stations: ArrayLike
+    ) -> Callable[[ArrayLike], FloatArray]:
+        """:meth:`influence_line` of ``response`` at ``stations`` of one lane as a function
+        of the force positions [m] alone, with the tables looked up once: for the many
+        contacts of an event."""
         table = self.influence_at(response, lane, stations)
-        positions = np.asarray(positions, float)
+        x = self.x
         if response in self.influence_slope:
-            slope = self.influence_slope[response][lane][self.influence_rows(stations)]
-            return hermite_interpolate(self.x, table.T, slope.T, positions)
-        return np.stack([np.interp(positions, self.x, row, left=0.0, right=0.0) for row in table], axis=1)
+            values = table.T
+            slopes = self.influence_slope[response][lane][self.influence_rows(stations)].T
+
+            def hermite(positions: ArrayLike) -> FloatArray:
+                return hermite_interpolate(x, values, slopes, np.asarray(positions, float))
+
+            return hermite
+
+        def linear(positions: ArrayLike) -> FloatArray:
+            p = np.asarray(positions, float)
+            return np.stack([np.interp(p, x, row, left=0.0, right=0.0) for row in table], axis=1)
+
+        return linear
 
     def check_stations(
         self, stations: ArrayLike, recovery: str = "mode_acceleration", default: bool = False
@@ -463,9 +482,10 @@ def hermite_interpolate(
     h = x[i + 1] - x[i]
     s = ((p - x[i]) / h)[:, None]
     h = h[:, None]
-    h00 = 2 * s**3 - 3 * s**2 + 1
-    h10 = s**3 - 2 * s**2 + s
-    h01 = -2 * s**3 + 3 * s**2
-    h11 = s**3 - s**2
+    s2, s3 = s**2, s**3  # once each: the same values in all four basis functions
+    h00 = 2 * s3 - 3 * s2 + 1
+    h10 = s3 - 2 * s2 + s
+    h01 = -2 * s3 + 3 * s2
+    h11 = s3 - s2
     out[inside] = h00 * values[i] + h10 * h * slopes[i] + h01 * values[i + 1] + h11 * h * slopes[i + 1]
     return out

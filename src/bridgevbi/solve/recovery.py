@@ -16,11 +16,17 @@ lines, the truncated modal static solution), and the dynamic amplification facto
     DAF(x) = max_t |R_dyn(x, t)| / max_t |R_static(x, t)|                              (2)
 
 Signs: displacement and its rates positive upward, sagging moment positive.
+
+:func:`bridge_responses` gives every response of the event Dataset; :func:`deck_responses`
+the displacement and moment alone (a study's samples), with the same arithmetic, one
+contact at a time and with a static response (:class:`StaticResponse`) that the samples of
+one traffic event can share.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -158,6 +164,167 @@ def bridge_responses(
             )
             out["recovery"][response] = "modal_sum"
     return out
+
+
+@dataclass(frozen=True)
+class StaticResponse:
+    """The static displacement and bending moment of an event (:func:`deck_responses`).
+
+    They depend on the bridge, the stations, the contacts' positions and static loads (the
+    event's set-up) and on the steps at which each contact was simulated, not on the road:
+    the samples of one traffic event on different roads share them.
+
+    Attributes
+    ----------
+    values : dict
+        ``{response: ndarray (n_t, n_st)}`` for the responses recovered from the model
+        (``displacement`` [m], ``bending_moment`` [N m]).
+    simulated : ndarray (n_t, C) bool
+        Where the contact forces they were computed with are finite.
+    """
+
+    values: dict[str, FloatArray]
+    simulated: BoolArray
+
+
+def deck_responses(
+    bridge: ModalBridge,
+    result: SolverResult,
+    stations: ArrayLike,
+    lane_out: int,
+    front_position: FloatArray,
+    direction: FloatArray,
+    contact_offset: FloatArray,
+    con_ptr: IntArray,
+    contact_lane: IntArray,
+    static_force: ArrayLike,
+    method: str = "mode_acceleration",
+    static: StaticResponse | None = None,
+) -> tuple[dict[str, Any], StaticResponse, NDArray[np.int64]]:
+    """Displacement and bending moment at ``stations`` [m] and their static counterparts,
+    equal bit for bit to those of :func:`bridge_responses` (the same operations in the same
+    order), without the velocity and acceleration and without the (n_t, C) arrays of
+    contact positions and loads: each contact's positions are formed in turn.
+
+    Parameters
+    ----------
+    bridge, result, stations, lane_out, contact_lane, static_force, method
+        As :func:`bridge_responses`.
+    front_position : ndarray (n_t, V)
+        x of each vehicle's front axle [m].
+    direction : ndarray (V,)
+        ±1.
+    contact_offset : ndarray (C,)
+        Offset of each contact behind the front axle along the travel [m].
+    con_ptr : ndarray (V+1,)
+        Each vehicle's contacts.
+    static : StaticResponse, optional
+        The static response of another sample of the same set-up (bridge, stations,
+        vehicles and motions; the caller vouches for that). Reused when its contacts were
+        simulated at the same steps as in ``result``, else computed again.
+
+    Returns
+    -------
+    responses : dict
+        Arrays (n_t, n_st): ``displacement`` [m], ``bending_moment`` [N m],
+        ``static_displacement``, ``static_bending_moment``; and ``recovery``
+        {response: "mode_acceleration" | "modal_sum" | "unavailable"}.
+    static : StaticResponse
+        The static response used (``static`` when reused).
+    vehicles_on_deck : ndarray (n_t,) int
+        Vehicles with a contact on the deck [bridge.start, bridge.end] at each step,
+        simulated or not.
+    """
+    stations = np.asarray(stations, float)
+    forces = result.contact_force
+    W = np.broadcast_to(np.asarray(static_force, float), (forces.shape[1],))
+    n_t, n_st = forces.shape[0], stations.size
+    simulated = np.isfinite(forces)
+    reuse = (
+        static is not None
+        and static.simulated.shape == simulated.shape
+        and bool(np.array_equal(static.simulated, simulated))
+    )
+    recovery: dict[str, str] = {}
+    for response in ("displacement", "bending_moment"):
+        if not bridge.has_modal_response(response, stations):
+            recovery[response] = "unavailable"
+        elif method == "mode_acceleration" and bridge.has_influence(response, stations):
+            recovery[response] = "mode_acceleration"
+        else:
+            recovery[response] = "modal_sum"
+    lines = [r for r in recovery if recovery[r] == "mode_acceleration"]
+    dynamic = {r: np.zeros((n_t, n_st)) for r in lines}
+    statics: dict[str, FloatArray] = (
+        dict(static.values) if reuse and static is not None else {r: np.zeros((n_t, n_st)) for r in lines}
+    )
+    # f_n = −Σ_c φ_n(x_c) W_c of the truncated modal static solution (modal sums only)
+    fn = np.zeros((n_t, bridge.n_modes)) if not reuse and "modal_sum" in recovery.values() else None
+    evaluators: dict[tuple[str, int], Callable[[ArrayLike], FloatArray]] = {}
+    vehicles_on_deck = np.zeros(n_t, dtype=np.int64)
+    # time along rows: each vehicle's positions and each contact's simulated steps contiguous
+    front_rows = np.ascontiguousarray(front_position.T)
+    simulated_rows = np.ascontiguousarray(simulated.T)
+    for i in range(con_ptr.size - 1):
+        c0, c1 = int(con_ptr[i]), int(con_ptr[i + 1])
+        if fn is None:
+            # only the steps where the front axle is within reach of the deck can have a
+            # contact on it (1 m beyond the farthest contact: far more than any rounding)
+            reach = float(np.max(np.abs(direction[i] * contact_offset[c0:c1]), initial=0.0)) + 1.0
+            row = front_rows[i]
+            near = np.flatnonzero((row >= bridge.start - reach) & (row <= bridge.end + reach))
+            if near.size == 0:
+                continue
+            span = slice(int(near[0]), int(near[-1]) + 1)
+        else:
+            span = slice(0, n_t)  # the modal static sum takes every step, as modal_static
+        first = span.start
+        vehicle_on_deck = np.zeros(span.stop - span.start, dtype=bool)
+        for c in range(c0, c1):
+            x = front_rows[i, span] + direction[i] * contact_offset[c]
+            deck = (x >= bridge.start) & (x <= bridge.end)
+            vehicle_on_deck |= deck
+            on = deck & simulated_rows[c, span]
+            lane = int(contact_lane[c])
+            if fn is not None:
+                fn -= bridge.shape_at(lane, x) * np.where(on, W[c], 0.0)[:, None]
+            if not lines:
+                continue
+            steps = np.flatnonzero(on)
+            if steps.size == 0:
+                continue
+            local = slice(int(steps[0]), int(steps[-1]) + 1)
+            window = slice(first + local.start, first + local.stop)
+            load = np.where(on[local], forces[window, c], 0.0)[:, None]
+            weight = np.where(on[local], W[c], 0.0)[:, None] if not reuse else None
+            for response in lines:
+                key = (response, lane)
+                if key not in evaluators:
+                    evaluators[key] = bridge.influence_evaluator(response, lane, stations)
+                il = evaluators[key](x[local])
+                dynamic[response][window] += il * load
+                if weight is not None:
+                    statics[response][window] += il * weight
+        vehicles_on_deck[span] += vehicle_on_deck
+    omega2 = bridge.circular_frequency**2
+    two_zeta_omega = 2 * bridge.damping_ratio * bridge.circular_frequency
+    out: dict[str, Any] = {"recovery": recovery}
+    for response, how in recovery.items():
+        if how == "unavailable":
+            out[response] = np.full((n_t, n_st), np.nan)
+            out[f"static_{response}"] = out[response].copy()
+            continue
+        rn = bridge.modal_response_at(response, lane_out, stations)
+        if how == "mode_acceleration":
+            inertial = (result.q_acceleration + two_zeta_omega * result.q_velocity) / omega2
+            out[response] = dynamic[response] - inertial @ rn.T
+        else:
+            out[response] = result.q @ rn.T
+            if fn is not None:
+                statics[response] = (fn / bridge.circular_frequency**2) @ rn.T
+        out[f"static_{response}"] = statics[response]
+    used = static if reuse and static is not None else StaticResponse(statics, simulated)
+    return out, used, vehicles_on_deck
 
 
 #: A static peak below this fraction of the event's static scale is noise (the moment at a

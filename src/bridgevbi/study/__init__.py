@@ -10,8 +10,8 @@
 The rooms of the solve stage: :mod:`~bridgevbi.study.runner` (the driver),
 :mod:`~bridgevbi.study.chunks` (chunk store), :mod:`~bridgevbi.study.cluster` (dask),
 :mod:`~bridgevbi.study.timing`, :mod:`~bridgevbi.study.provenance`,
-:mod:`~bridgevbi.study.seeds` (the random streams) and :mod:`~bridgevbi.study.design`
-(``design.json``).
+:mod:`~bridgevbi.study.seeds` (the random streams), :mod:`~bridgevbi.study.design`
+(``design.json``) and :mod:`~bridgevbi.study.lean` (a sample without the event Dataset).
 """
 
 from bridgevbi._lazy import lazy_exports

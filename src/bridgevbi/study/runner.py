@@ -2,7 +2,8 @@
 
 :func:`run_samples` simulates a list of scenarios and reduces every event to one sample
 (:func:`bridgevbi.study.summary.summarize_event`); :func:`solve_chunk` is the work of one
-chunk.  The rooms it draws on:
+chunk, sample by sample along the lean path of :mod:`bridgevbi.study.lean` (the same
+numbers without the event Dataset).  The rooms it draws on:
 
 - :mod:`bridgevbi.study.chunks`: chunk files, manifest, checksums, resume, and
   :func:`combine_chunks` / :func:`combine_histories`, which read a study's folder;
@@ -74,7 +75,6 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-import bridgevbi
 import bridgevbi.study.cluster as cluster
 from bridgevbi.config.schema import schema_default
 from bridgevbi.errors import InputWarning
@@ -94,7 +94,6 @@ from bridgevbi.study.chunks import (
 from bridgevbi.study.design import deck_length, map_scenario_paths
 from bridgevbi.study.provenance import common_fingerprint, fingerprint, study_provenance
 from bridgevbi.study.seeds import sample_seeds
-from bridgevbi.study.summary import select_time_history, summary_variables
 from bridgevbi.study.timing import (
     OVERHEAD_PARTS,
     Progress,
@@ -163,6 +162,10 @@ def solve_chunk(
 ) -> tuple[xr.Dataset, dict, dict]:
     """Simulate and summarise one chunk of consecutive samples (runs on a worker).
 
+    Each sample goes the lean way (:mod:`bridgevbi.study.lean`): the summary and kept
+    histories equal those of :func:`bridgevbi.simulate`'s Dataset, without building it,
+    and the samples of one event in the chunk share its set-up and static response.
+
     Parameters
     ----------
     first : int
@@ -179,18 +182,28 @@ def solve_chunk(
     histories : dict
         ``{sample index: time-history Dataset}`` for the samples in ``keep``.
     stats : dict
-        ``simulate_s`` (sum of simulate() wall times), ``kernel_s`` (sum of solver kernel
+        ``simulate_s`` (sum of the samples' simulation wall times, the work of
+        :func:`bridgevbi.simulate` without the Dataset), ``kernel_s`` (sum of solver kernel
         times), ``worker_s`` (wall time of the whole chunk) and ``import_s`` [s].
     """
     started = time.time()
     t0 = time.perf_counter()
-    # the first chunk of a fresh worker process pays for loading the engine (a lazy
-    # attribute of the package: bridgevbi.simulation, numba and the kernels)
-    simulate = bridgevbi.simulate
+    # the first chunk of a fresh worker process pays for loading the engine (numba and
+    # the kernels, through bridgevbi.study.lean): deferred, so that the calling process
+    # and the stage jobs that import the runner do not load it
+    from bridgevbi.study import lean
+
     import_s = time.perf_counter() - t0
     keep_set = set(keep)
-    summaries, histories, sim_times, warned = [], {}, [], []
-    for j, (scenario, child, meta) in enumerate(zip(scenarios, seeds, metadata)):
+    n = len(scenarios)
+    summaries: list = [None] * n
+    sim_times = [0.0] * n
+    warned: list[list[str]] = [[] for _ in range(n)]
+    histories = {}
+    # the samples of one event (its road classes) one after the other: its set-up and
+    # static response are computed once (lean.EventCache)
+    cache = lean.EventCache()
+    for j in lean.event_order(scenarios):
         i = first + j
         try:
             ts = time.perf_counter()
@@ -198,15 +211,16 @@ def solve_chunk(
             # per process; they are returned per sample and logged by the calling process
             with warnings.catch_warnings(record=True) as caught:
                 warnings.simplefilter("always", InputWarning)
-                ds = simulate(scenario, rng=np.random.default_rng(child))
-            sim_times.append(time.perf_counter() - ts)
-            messages = sorted({str(w.message) for w in caught if issubclass(w.category, InputWarning)})
-            warned.append(messages)
-            summaries.append(summary_variables(ds, meta))
+                solved = lean.solve_sample(scenarios[j], rng=np.random.default_rng(seeds[j]), cache=cache)
+            sim_times[j] = time.perf_counter() - ts
+            warned[j] = sorted({str(w.message) for w in caught if issubclass(w.category, InputWarning)})
+            summaries[j] = lean.sample_summary(solved, metadata[j])
             if i in keep_set:
-                histories[i] = select_time_history(ds)
+                histories[i] = lean.sample_history(solved)
+            del solved
         except Exception as exc:
             raise SampleError(i, f"{type(exc).__name__}: {exc}") from exc
+    histories = dict(sorted(histories.items()))
     samples = _stack(summaries)
     samples = samples.assign_coords(
         sample=(

@@ -117,40 +117,101 @@ def summary_variables(
     station coordinate ``(dim, values, attrs)``, without building a Dataset: a study
     stacks thousands of these, and xarray's per-Dataset overhead would exceed the cost of
     the reduction itself."""
+    var = ds.variables  # Variables, not DataArrays: a tenth of the indexing cost
+    return summary_from_responses(
+        var["displacement"].values,
+        var["static_displacement"].values,
+        var["bending_moment"].values,
+        var["static_bending_moment"].values,
+        var["daf_displacement"].values,
+        var["daf_bending_moment"].values,
+        contact_loss=var["contact_loss"].values.any(),
+        n_vehicles=ds.sizes["vehicle"],
+        max_vehicles_on_deck=_max_vehicles_on_deck(ds, deck),
+        total_weight=np.nansum(var["static_axle_load"].values),
+        mean_speed=_mean_speed(ds),
+        solver_wall_time=ds.attrs.get("solver_wall_time_s", np.nan),
+        n_steps=ds.sizes["time"],
+        time_step=ds.attrs.get("time_step_s", np.nan),
+        station=("station", var["station"].values, dict(var["station"].attrs)),
+        metadata=metadata,
+    )
+
+
+def summary_from_responses(
+    displacement,
+    static_displacement,
+    bending_moment,
+    static_bending_moment,
+    daf_displacement,
+    daf_bending_moment,
+    *,
+    contact_loss,
+    n_vehicles,
+    max_vehicles_on_deck,
+    total_weight,
+    mean_speed,
+    solver_wall_time,
+    n_steps,
+    time_step,
+    station,
+    metadata=None,
+) -> tuple[dict, tuple]:
+    """:func:`summary_variables` from the event's responses and scalars rather than its
+    Dataset (the study's lean path, :mod:`bridgevbi.study.lean`).
+
+    Parameters
+    ----------
+    displacement, static_displacement : ndarray (n_t, n_st)
+        Dynamic and static deck displacement [m], upward positive.
+    bending_moment, static_bending_moment : ndarray (n_t, n_st)
+        Dynamic and static bending moment [N m], sagging positive.
+    daf_displacement, daf_bending_moment : ndarray (n_st,)
+        The event's DAFs [-].
+    contact_loss : bool
+        Whether any contact force fell to zero or below.
+    n_vehicles, max_vehicles_on_deck, n_steps : int
+        Vehicles of the event, most of them on the deck at once (-1: unknown), time steps.
+    total_weight : float
+        Sum of the static axle loads [N].
+    mean_speed : float
+        Mean of the vehicles' average speeds [m/s].
+    solver_wall_time, time_step : float
+        Kernel wall time [s], time step [s].
+    station : tuple
+        The station coordinate ``(dim, values [m], attrs)``.
+    metadata : dict, optional
+        As :func:`summarize_event`.
+    """
     metadata = dict(metadata or {})
     out: dict[str, tuple] = {}
-
-    var = ds.variables  # Variables, not DataArrays: a tenth of the indexing cost
-    disp = var["displacement"].values
-    sdisp = var["static_displacement"].values
-    moment = var["bending_moment"].values
-    smoment = var["static_bending_moment"].values
-    station = ("station",)
+    disp, sdisp, moment, smoment = displacement, static_displacement, bending_moment, static_bending_moment
+    dims = ("station",)
     # nan-aware reductions: a response that cannot be recovered (e.g. moment without
     # moment shapes) is all-NaN and must stay NaN rather than abort the study
     with np.errstate(invalid="ignore"), warnings.catch_warnings():
         warnings.filterwarnings("ignore", "All-NaN slice", RuntimeWarning)
-        out["peak_displacement"] = (station, np.nanmax(np.abs(disp), axis=0))
-        out["peak_static_displacement"] = (station, np.nanmax(np.abs(sdisp), axis=0))
-        out["min_displacement"] = (station, np.nanmin(disp, axis=0))
-        out["min_static_displacement"] = (station, np.nanmin(sdisp, axis=0))
-        out["daf_displacement"] = (station, np.asarray(var["daf_displacement"].values, float))
-        out["peak_bending_moment"] = (station, np.nanmax(np.abs(moment), axis=0))
-        out["peak_static_bending_moment"] = (station, np.nanmax(np.abs(smoment), axis=0))
-        out["max_bending_moment"] = (station, np.nanmax(moment, axis=0))
-        out["max_static_bending_moment"] = (station, np.nanmax(smoment, axis=0))
-        out["daf_bending_moment"] = (station, np.asarray(var["daf_bending_moment"].values, float))
+        out["peak_displacement"] = (dims, np.nanmax(np.abs(disp), axis=0))
+        out["peak_static_displacement"] = (dims, np.nanmax(np.abs(sdisp), axis=0))
+        out["min_displacement"] = (dims, np.nanmin(disp, axis=0))
+        out["min_static_displacement"] = (dims, np.nanmin(sdisp, axis=0))
+        out["daf_displacement"] = (dims, np.asarray(daf_displacement, float))
+        out["peak_bending_moment"] = (dims, np.nanmax(np.abs(moment), axis=0))
+        out["peak_static_bending_moment"] = (dims, np.nanmax(np.abs(smoment), axis=0))
+        out["max_bending_moment"] = (dims, np.nanmax(moment, axis=0))
+        out["max_static_bending_moment"] = (dims, np.nanmax(smoment, axis=0))
+        out["daf_bending_moment"] = (dims, np.asarray(daf_bending_moment, float))
 
-    out["contact_loss"] = ((), np.bool_(var["contact_loss"].values.any()))
-    out["n_vehicles"] = ((), np.int64(ds.sizes["vehicle"]))
-    out["max_vehicles_on_deck"] = ((), np.int64(_max_vehicles_on_deck(ds, deck)))
-    out["total_weight"] = ((), np.float64(np.nansum(var["static_axle_load"].values)))
-    out["mean_speed"] = ((), np.float64(_mean_speed(ds)))
-    out["solver_wall_time_s"] = ((), np.float64(ds.attrs.get("solver_wall_time_s", np.nan)))
-    out["n_steps"] = ((), np.int64(ds.sizes["time"]))
-    out["time_step"] = ((), np.float64(ds.attrs.get("time_step_s", np.nan)))
+    out["contact_loss"] = ((), np.bool_(contact_loss))
+    out["n_vehicles"] = ((), np.int64(n_vehicles))
+    out["max_vehicles_on_deck"] = ((), np.int64(max_vehicles_on_deck))
+    out["total_weight"] = ((), np.float64(total_weight))
+    out["mean_speed"] = ((), np.float64(mean_speed))
+    out["solver_wall_time_s"] = ((), np.float64(solver_wall_time))
+    out["n_steps"] = ((), np.int64(n_steps))
+    out["time_step"] = ((), np.float64(time_step))
 
-    variables = {name: (dims, value, _var_attrs(name)) for name, (dims, value) in out.items()}
+    variables = {name: (dims_, value, _var_attrs(name)) for name, (dims_, value) in out.items()}
     for key, value in metadata.items():
         if (key in variables and key not in OVERRIDABLE) or key in _RESERVED:
             raise ValueError(f"metadata key {key!r} clashes with a computed summary variable or dimension")
@@ -160,7 +221,7 @@ def summary_variables(
             else {"long_name": f"event metadata: {key}"}
         )
         variables[key] = ((), _metadata_scalar(key, value), attrs)
-    return variables, ("station", var["station"].values, dict(var["station"].attrs))
+    return variables, station
 
 
 def select_time_history(ds: xr.Dataset, stations=None) -> xr.Dataset:
@@ -237,8 +298,14 @@ def _max_vehicles_on_deck(ds, deck):
 
 
 def _mean_speed(ds):
-    t = ds.variables["time"].values
-    x = ds.variables["front_axle_position"].values  # (time, vehicle)
+    return mean_speed(ds.variables["time"].values, ds.variables["front_axle_position"].values)
+
+
+def mean_speed(t, front_position) -> float:
+    """Mean over the vehicles of each one's average speed [m/s] from the times ``t`` [s]
+    and front-axle positions ``front_position`` (time, vehicle) [m]; NaN without two steps
+    or without vehicles."""
+    x = front_position
     if t.size < 2 or x.shape[1] == 0:
         return np.nan
     return float(np.mean(np.abs(x[-1] - x[0]) / (t[-1] - t[0])))
