@@ -212,8 +212,9 @@ def test_static_response_of_other_steps_is_not_reused():
 
 
 def test_chunk_solves_event_by_event_with_the_samples_in_their_order():
-    """Two events on two road classes, interleaved as the study design orders them
-    (class by class): the chunk gives each sample its own seed, metadata and history."""
+    """Two events on two road classes, interleaved (class by class, as a chunk of a design
+    with the road class outermost would hold them): the chunk solves them event by event
+    and gives each sample its own seed, metadata and history."""
     other = {**ONE_TRUCK, "vehicles": [{**ONE_TRUCK["vehicles"][0], "speed": 22.0}]}
     scenarios = [
         {**sc, "road": {**sc["road"], "roughness": road}} for road in ("B", "C") for sc in (ONE_TRUCK, other)

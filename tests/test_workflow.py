@@ -98,7 +98,10 @@ def test_roughness_stage_and_seeds(tiny_study):
         cls = str(s.road_class.values[i])
         assert str(s.roughness_seed_spawn_key.values[i]) == f"2,0,{rank[cls]},{real}"
         assert str(r.seed_spawn_key.sel(road_class=cls, realization=real).values) == f"2,0,{rank[cls]},{real}"
-    # design order: per stream, class A events then class C events, realization = event index
+    # design order: per stream, each event on class A then on class C (the samples of one
+    # event adjacent), realization = event index
+    assert list(s.road_class.values[:4]) == ["A", "C", "A", "C"]
+    assert s.event_id.values[0] == s.event_id.values[1] != s.event_id.values[2]
     for cls in ("A", "C"):
         sel = s.road_class.values == cls
         assert list(s.roughness_realization.values[sel]) == list(range(n_events))

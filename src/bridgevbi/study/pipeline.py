@@ -400,7 +400,10 @@ def design_stage(
     config: dict, events: dict, summaries: dict, modal: dict, output, roughness: dict | None = None
 ) -> Path:
     """The sample design: for each bridge, its events (at most ``events_per_bridge`` per
-    traffic stream, in stream order) × the study's road classes.
+    traffic stream, in stream order) × the study's road classes, in the order bridge,
+    stream, event, road class: the samples of one event are adjacent, so that a chunk of
+    the solve computes the event's set-up and static response once for all its classes
+    (:mod:`bridgevbi.study.lean`).
 
     With ``roughness`` (the realization files of :func:`roughness_stage`), event ``k`` of
     a bridge (counted over its streams in order) crosses realization
@@ -457,18 +460,25 @@ def design_stage(
             output_section: dict[str, Any] = {"vehicle_response": False}
             if bridge.get("stations"):
                 output_section["stations"] = list(bridge["stations"])
-            for road_class in classes:
-                road = {"roughness": road_class, "approach_length": float(config["lead_in_length"])}
-                for k, (sc, eid) in enumerate(
-                    zip(
-                        events_to_scenarios(
-                            chosen, bridge_section, road, dict(config["solver"]), output_section
-                        ),
-                        ids,
+            # samples of one event on every road class side by side: a chunk then solves the
+            # event's set-up and static response once for all its classes (study.lean)
+            per_class = {
+                road_class: list(
+                    events_to_scenarios(
+                        chosen,
+                        bridge_section,
+                        {"roughness": road_class, "approach_length": float(config["lead_in_length"])},
+                        dict(config["solver"]),
+                        output_section,
                     )
-                ):
-                    rows = chosen[chosen["event_id"] == eid]
-                    fractions = loaded_fractions(rows)
+                )
+                for road_class in classes
+            }
+            for k, eid in enumerate(ids):
+                rows = chosen[chosen["event_id"] == eid]
+                fractions = loaded_fractions(rows)
+                for road_class in classes:
+                    sc = per_class[road_class][k]
                     realization, spawn_key = -1, ""
                     if surfaces is not None:
                         realization = (event_offset + k) % n_real
