@@ -337,6 +337,19 @@ class ModalBridge:
         the model gives slopes, else linear; zero off the deck."""
         return self.influence_evaluator(response, lane, stations)(positions)
 
+    def influence_tables(
+        self, response: str, lane: int, stations: ArrayLike
+    ) -> tuple[bool, FloatArray, FloatArray, FloatArray]:
+        """What :meth:`influence_evaluator` interpolates, as arrays: ``(hermite, x, values,
+        slopes)`` with ``values`` and ``slopes`` (n_x, n_st) where the model gives the
+        lines' slopes (cubic Hermite), else ``values`` (n_st, n_x) and an empty ``slopes``
+        (linear).  C-contiguous copies, for :func:`bridgevbi.solve.superposition.add_influence`."""
+        table = self.influence_at(response, lane, stations)
+        if response in self.influence_slope:
+            slopes = self.influence_slope[response][lane][self.influence_rows(stations)].T
+            return True, np.array(self.x, float), np.array(table.T, float), np.array(slopes, float)
+        return False, np.array(self.x, float), np.array(table, float), np.zeros((0, 0))
+
     def influence_evaluator(
         self, response: str, lane: int, stations: ArrayLike
     ) -> Callable[[ArrayLike], FloatArray]:
@@ -482,7 +495,11 @@ def hermite_interpolate(
     h = x[i + 1] - x[i]
     s = ((p - x[i]) / h)[:, None]
     h = h[:, None]
-    s2, s3 = s**2, s**3  # once each: the same values in all four basis functions
+    # s³ as s²·s, not s**3: numpy's power may take a vector (SVML) path whose last bit
+    # depends on the CPU; products are the same everywhere, and in the compiled
+    # superposition (bridgevbi.solve.superposition) that repeats this formula
+    s2 = s * s
+    s3 = s2 * s
     h00 = 2 * s3 - 3 * s2 + 1
     h10 = s3 - 2 * s2 + s
     h01 = -2 * s3 + 3 * s2

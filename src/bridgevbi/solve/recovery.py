@@ -25,7 +25,7 @@ one traffic event can share.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -33,6 +33,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from bridgevbi.bridge.modal import ModalBridge
+from bridgevbi.solve.superposition import HERMITE, LINEAR, add_influence
 
 if TYPE_CHECKING:  # for the annotations only: problem.py is the solvers' side
     from bridgevbi.solve.problem import SolverResult
@@ -166,6 +167,11 @@ def bridge_responses(
     return out
 
 
+#: Stand-ins for the static arguments of add_influence when the static part is reused.
+_NO_WEIGHT = np.zeros(0)
+_NO_STATIC = np.zeros((0, 0))
+
+
 @dataclass(frozen=True)
 class StaticResponse:
     """The static displacement and bending moment of an event (:func:`deck_responses`).
@@ -260,7 +266,7 @@ def deck_responses(
     )
     # f_n = −Σ_c φ_n(x_c) W_c of the truncated modal static solution (modal sums only)
     fn = np.zeros((n_t, bridge.n_modes)) if not reuse and "modal_sum" in recovery.values() else None
-    evaluators: dict[tuple[str, int], Callable[[ArrayLike], FloatArray]] = {}
+    tables: dict[tuple[str, int], tuple[bool, FloatArray, FloatArray, FloatArray]] = {}
     vehicles_on_deck = np.zeros(n_t, dtype=np.int64)
     # time along rows: each vehicle's positions and each contact's simulated steps contiguous
     front_rows = np.ascontiguousarray(front_position.T)
@@ -295,16 +301,26 @@ def deck_responses(
                 continue
             local = slice(int(steps[0]), int(steps[-1]) + 1)
             window = slice(first + local.start, first + local.stop)
-            load = np.where(on[local], forces[window, c], 0.0)[:, None]
-            weight = np.where(on[local], W[c], 0.0)[:, None] if not reuse else None
+            load = np.where(on[local], forces[window, c], 0.0)
+            weight = np.where(on[local], W[c], 0.0) if not reuse else None
             for response in lines:
                 key = (response, lane)
-                if key not in evaluators:
-                    evaluators[key] = bridge.influence_evaluator(response, lane, stations)
-                il = evaluators[key](x[local])
-                dynamic[response][window] += il * load
-                if weight is not None:
-                    statics[response][window] += il * weight
+                if key not in tables:
+                    tables[key] = bridge.influence_tables(response, lane, stations)
+                hermite, xt, values, slopes = tables[key]
+                # Σ_c IL(x_c) P_c and Σ_c IL(x_c) W_c, compiled (numpy's operations, same order)
+                add_influence(
+                    HERMITE if hermite else LINEAR,
+                    xt,
+                    values,
+                    slopes,
+                    np.ascontiguousarray(x[local]),
+                    load,
+                    weight if weight is not None else _NO_WEIGHT,
+                    dynamic[response][window],
+                    statics[response][window] if weight is not None else _NO_STATIC,
+                    weight is not None,
+                )
         vehicles_on_deck[span] += vehicle_on_deck
     omega2 = bridge.circular_frequency**2
     two_zeta_omega = 2 * bridge.damping_ratio * bridge.circular_frequency
