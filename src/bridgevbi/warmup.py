@@ -104,11 +104,18 @@ def warm_up(methods: Sequence[str] = KERNEL_METHODS) -> dict[str, Any]:
         :func:`cache_state` after the warm-up, with ``seconds`` [s] the time it took.
     """
     from bridgevbi.simulation import simulate  # deferred: numba, xarray
+    from bridgevbi.solve.superposition import HERMITE, LINEAR, add_influence  # deferred: numba
 
     t0 = time.perf_counter()
     for method in methods:
         event = {**_TINY_EVENT, "solver": {**_TINY_EVENT["solver"], "method": method}}
         simulate(event, rng=np.random.default_rng(0))
+    # the study's recovery (bridgevbi.study.lean) sums influence lines in a compiled loop
+    # that a single event does not call: with and without its static part
+    x, one, row, grid = np.array([0.0, 1.0]), np.ones(1), np.ones((1, 1)), np.ones((2, 1))
+    for kind in (HERMITE, LINEAR):
+        add_influence(kind, x, grid, grid, 0.5 * one, one, one, row.copy(), row.copy(), True)
+        add_influence(kind, x, grid, grid, 0.5 * one, one, np.zeros(0), row.copy(), np.zeros((0, 0)), False)
     return {**cache_state(), "seconds": time.perf_counter() - t0}
 
 
