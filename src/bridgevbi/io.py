@@ -44,7 +44,7 @@ def netcdf_safe(ds: xr.Dataset) -> xr.Dataset:
     return out
 
 
-def _to_netcdf(ds: xr.Dataset, path: str | os.PathLike[str]) -> None:
+def _to_netcdf(ds: xr.Dataset, path: str | os.PathLike[str], compress: bool = False) -> None:
     """``ds.to_netcdf(path)`` (NetCDF4) with a process-local write lock.
 
     Inside a dask.distributed client or worker xarray guards every NetCDF write with a
@@ -52,14 +52,27 @@ def _to_netcdf(ds: xr.Dataset, path: str | os.PathLike[str]) -> None:
     scheduler in a process that shares the cores with busy workers that made a 30 kB
     chunk file take 0.2 s instead of 0.02 s.  The datasets written here are in memory
     (numpy, not dask arrays) and each file has one writer, so a local lock is enough.
+
+    ``compress``: zlib (level 1, with byte shuffling) on every floating-point variable,
+    lossless; for NaN-padded histories it stores the padding in almost nothing.
     """
+    safe = netcdf_safe(ds)
+    encoding = (
+        {
+            name: {"zlib": True, "complevel": 1, "shuffle": True}
+            for name, var in safe.variables.items()
+            if var.dtype.kind == "f" and var.ndim > 0
+        }
+        if compress
+        else None
+    )
     try:
         import dask
     except ImportError:  # dask is optional: without it xarray uses a local lock anyway
-        netcdf_safe(ds).to_netcdf(path, engine="netcdf4")
+        safe.to_netcdf(path, engine="netcdf4", encoding=encoding)
         return
     with dask.config.set(scheduler="synchronous"):
-        netcdf_safe(ds).to_netcdf(path, engine="netcdf4")
+        safe.to_netcdf(path, engine="netcdf4", encoding=encoding)
 
 
 def write_atomic(path: str | os.PathLike[str], write: Callable[[str], object], suffix: str = ".tmp") -> Path:
@@ -162,9 +175,10 @@ def netcdf_bytes(ds: xr.Dataset) -> bytes:
         os.unlink(tmp)
 
 
-def write_netcdf_atomic(ds: xr.Dataset, path: str | os.PathLike[str]) -> Path:
-    """Write ``ds`` to ``path`` (NetCDF4) via a temporary file and an atomic rename."""
-    return write_atomic(path, lambda tmp: _to_netcdf(ds, tmp))
+def write_netcdf_atomic(ds: xr.Dataset, path: str | os.PathLike[str], compress: bool = False) -> Path:
+    """Write ``ds`` to ``path`` (NetCDF4) via a temporary file and an atomic rename;
+    ``compress``: lossless zlib on the floating-point variables."""
+    return write_atomic(path, lambda tmp: _to_netcdf(ds, tmp, compress=compress))
 
 
 def signed_peak(values: Any) -> float:

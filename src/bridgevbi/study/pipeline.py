@@ -567,7 +567,9 @@ def solve_stage(
         samples.attrs["study_config"] = json.dumps(config, default=str)
     write_netcdf_atomic(samples, samples_output)
     histories = combine_histories(chunk_dir)
-    write_netcdf_atomic(histories, histories_output)
+    # events of different lengths are padded with NaN to the longest (half of the file in
+    # the default study): compressed, the padding costs next to nothing
+    write_netcdf_atomic(histories, histories_output, compress=True)
     if timing_output is not None:
         write_text_atomic(timing_output, timing_markdown(samples.attrs))
     return samples
