@@ -32,5 +32,6 @@ rule all:
         f"{RESULTS}/histories.nc",
         rules.tables.output,
         rules.figures.output,
+        rules.history_figures.output,
         rules.study_timing.output,
         expand(f"{RESULTS_DIR}/events/{{scenario}}.nc", scenario=config["scenarios"]),

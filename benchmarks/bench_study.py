@@ -44,6 +44,7 @@ STAGE_IMPORTS = {
     "solve": "bridgevbi.study.pipeline",
     "tables": "bridgevbi.study.pipeline, bridgevbi.study.tables",
     "figures": "bridgevbi.study.pipeline, bridgevbi.study.figures",
+    "history_figures": "bridgevbi.study.pipeline, bridgevbi.study.figures",
 }
 
 

@@ -9,6 +9,10 @@ from bridgevbi.errors import ScenarioError
 from bridgevbi.study.config import check_study_config, load_study_schema
 from bridgevbi.study.pipeline import FIGURES, TABLES
 
+#: The figures drawn from samples.nc alone (rule figures); the others need the design and
+#: the roads (rule history_figures).
+SAMPLE_FIGURES = [name for name in FIGURES if name != "roughness_psd"]
+
 # Every key, the solver and sampler sections included, is checked before any job runs;
 # a problem is one line naming the key's full path, exit status 2 (no schema dump).
 # Snakemake reads YAML 1.1, where 2.0e10 is a string: the check makes such values numbers.
@@ -70,6 +74,6 @@ def all_benchmarks(wildcards=None):
     jobs = {f"traffic {t}": f"{RESULTS}/benchmarks/traffic/{t}.tsv" for t in TRAFFIC}
     jobs.update({f"bridge_events {b}": f"{RESULTS}/benchmarks/bridge_events/{b}.tsv" for b in BRIDGES})
     jobs.update({f"roughness {b}": f"{RESULTS}/benchmarks/roughness/{b}.tsv" for b in BRIDGES})
-    for stage in ("design", "solve", "tables", "figures"):
+    for stage in ("design", "solve", "tables", "figures", "history_figures"):
         jobs[stage] = f"{RESULTS}/benchmarks/{stage}.tsv"
     return jobs

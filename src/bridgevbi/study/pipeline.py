@@ -661,8 +661,9 @@ def figures_stage(
     roughness: dict | None = None,
     heavy_event_quantile: float = 0.9,
 ):
-    """Write the study figures (PNG): ``outputs`` maps each name of :data:`FIGURES` to a
-    path, ``history_outputs`` each bridge to the path of its representative time history;
+    """Write study figures (PNG): ``outputs`` maps names of :data:`FIGURES` to paths (any
+    subset: the workflow draws them in two jobs side by side), ``history_outputs`` bridges
+    to the paths of their representative time histories (possibly none);
     ``roughness`` maps each bridge to its roughness realizations file (required for the
     ``roughness_psd`` figure).
 
@@ -676,13 +677,24 @@ def figures_stage(
 
     samples = xr.load_dataset(samples_path)
     qh = float(heavy_event_quantile)
-    figures.plot_daf_by_road_class(samples, path=outputs["daf_by_road_class"])
-    figures.plot_daf_vs_speed(samples, path=outputs["daf_vs_speed"])
-    figures.plot_daf_vs_weight(samples, path=outputs["daf_vs_weight"], heavy_event_quantile=qh)
-    figures.plot_dynamic_increment(samples, path=outputs["dynamic_increment"], heavy_event_quantile=qh)
-    # samples are ordered by bridge, stream and road class: shuffle for the running mean
-    figures.plot_convergence(samples, shuffle_seed=seed, path=outputs["convergence"])
-    figures.plot_solve_time(samples, path=outputs["solve_time"])
+    unknown = sorted(set(outputs) - set(FIGURES))
+    if unknown:
+        raise ValueError(f"unknown figures {unknown}; expected some of {list(FIGURES)}")
+    plots = {
+        "daf_by_road_class": lambda p: figures.plot_daf_by_road_class(samples, path=p),
+        "daf_vs_speed": lambda p: figures.plot_daf_vs_speed(samples, path=p),
+        "daf_vs_weight": lambda p: figures.plot_daf_vs_weight(samples, path=p, heavy_event_quantile=qh),
+        "dynamic_increment": lambda p: figures.plot_dynamic_increment(
+            samples, path=p, heavy_event_quantile=qh
+        ),
+        # samples are ordered by bridge, stream, event and road class: shuffled for the
+        # running mean
+        "convergence": lambda p: figures.plot_convergence(samples, shuffle_seed=seed, path=p),
+        "solve_time": lambda p: figures.plot_solve_time(samples, path=p),
+    }
+    for name, path in outputs.items():
+        if name in plots:
+            plots[name](path)
     if "roughness_psd" in outputs:
         if not roughness:
             raise ScenarioError("roughness", "the roughness_psd figure needs the realization files")
