@@ -49,7 +49,7 @@ the main script again.  An unguarded call is refused with a :class:`SampleError`
 worker starts.
 
 Compiled kernels
-    Before a dask run starts its workers, the calling process warms numba's cache
+    While a dask run starts its workers, the calling process warms numba's cache
     (:func:`bridgevbi.warmup.warm_up`), so the workers load the kernels instead of each
     compiling them in its first chunk; each worker reports what it loaded and compiled,
     and the run logs how many compiled (``kernel_compiled_processes`` in the attrs: 0 on a
@@ -70,6 +70,7 @@ import time
 import warnings
 from collections import defaultdict
 from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -473,14 +474,28 @@ def run_samples(
         # deferred: distributed is heavy and only a multi-worker solve needs it
         from distributed import as_completed
 
-        tw = time.perf_counter()
-        cluster.warm_kernels(scenarios, say)
-        warmup_s = time.perf_counter() - tw
+        # the kernels are warmed (compiled into numba's cache, or loaded from it) in a
+        # thread while the cluster starts, and the chunks are submitted once both are
+        # done: the workers then load the kernels, and the warm-up costs only what the
+        # cluster start does not hide (1.3 s of 1.8 s on the default study before)
+        warming = ThreadPoolExecutor(max_workers=1)
+        warmed = warming.submit(cluster.warm_kernels, scenarios, say)
         tc = time.perf_counter()
-        client, local = cluster.connect(scheduler_address, n_workers)
+        try:
+            client, local = cluster.connect(scheduler_address, n_workers)
+        except BaseException:
+            warmed.cancel()
+            warming.shutdown(wait=True)
+            raise
         try:
             slots = sum(w.get("nthreads", 1) for w in client.scheduler_info()["workers"].values()) or 1
             cluster_s = time.perf_counter() - tc
+            tw = time.perf_counter()
+            try:
+                warmed.result()
+            finally:
+                warming.shutdown(wait=True)
+            warmup_s = time.perf_counter() - tw
             ready = time.time()
             say(f"dask: {slots} worker thread(s) at {client.scheduler.address} (ready in {cluster_s:.1f} s)")
             progress.start()

@@ -41,9 +41,9 @@ OVERHEAD_PARTS = {
     "summaries": ("computation", "peaks and DAFs of each event (summary_variables)"),
     "warmup": (
         "compile",
-        "numba kernels warmed by the calling process before the workers start, all "
-        "slots waiting: a compile on an empty cache (15-30 s, once per machine and "
-        "package version), a load from the cache otherwise",
+        "numba kernels warmed by the calling process while the cluster starts: the part "
+        "the cluster start does not hide, all slots waiting (a compile on an empty cache, "
+        "15-30 s once per machine and package version; a load from the cache otherwise)",
     ),
     "other": ("dask", "not attributed above (collecting process, scheduler, operating system)"),
 }
