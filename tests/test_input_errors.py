@@ -498,7 +498,7 @@ def test_a_write_that_storage_refuses_is_one_line_and_leaves_nothing(tmp_path, m
     out = tmp_path / "event.nc"
     out.write_bytes(b"an earlier result")
 
-    def refuse(ds, path):
+    def refuse(ds, path, **_):
         open(path, "wb").write(b"partial")
         raise err
 

@@ -621,6 +621,17 @@ _MAX_SWEEPS = 40
 _WOODBURY_SWEEPS = 12.0
 
 
+@numba.njit(inline="always", **_JIT)
+def _row_products(Z: FloatArray, v: FloatArray, nb: int, out: FloatArray) -> None:
+    """out[j] = Z[j]·v for the first nb rows (inlined: the caller's fastmath applies)."""
+    for j in range(nb):
+        zj = Z[j]
+        acc = 0.0
+        for m in range(v.size):
+            acc += zj[m] * v[m]
+        out[j] = acc
+
+
 @numba.njit(cache=True, nogil=True, fastmath=True)
 def _modal_solve(
     strategy: int,
@@ -668,12 +679,9 @@ def _modal_solve(
         for m in range(nm):
             sol[m] = rhs[m] / kb[m]
         C = cbuf[: nb * nb].reshape((nb, nb))
+        _row_products(ZOn, sol, nb, t)
         for j in range(nb):
             zj = ZOn[j]
-            ty = 0.0
-            for m in range(nm):
-                ty += zj[m] * sol[m]
-            t[j] = ty
             for k in range(nb):
                 pk = PhiOn[k]
                 c = 0.0
@@ -696,12 +704,7 @@ def _modal_solve(
         change_before = np.inf
         while True:
             sweeps += 1
-            for j in range(nb):
-                zj = ZOn[j]
-                tz = 0.0
-                for m in range(nm):
-                    tz += zj[m] * sol[m]
-                t[j] = tz
+            _row_products(ZOn, sol, nb, t)
             for m in range(nm):
                 acc[m] = rhs[m]
             for j in range(nb):

@@ -28,28 +28,10 @@ LINEAR = 1
 
 
 @numba.njit(inline="always", **_JIT)
-def _cell(x: FloatArray, p: float) -> int:
-    """``clip(searchsorted(x, p, side="right") - 1, 0, n - 2)`` for x[0] <= p <= x[-1]."""
-    lo, hi = 0, x.size  # first index with x[idx] > p lies in (lo, hi]
-    while lo < hi:
-        mid = (lo + hi) >> 1
-        if x[mid] <= p:
-            lo = mid + 1
-        else:
-            hi = mid
-    i = lo - 1
-    if i > x.size - 2:
-        i = x.size - 2
-    if i < 0:
-        i = 0
-    return i
-
-
-@numba.njit(inline="always", **_JIT)
 def _interp_cell(x: FloatArray, p: float) -> int:
     """numpy.interp's cell for x[0] <= p <= x[-1]: j with x[j] <= p < x[j+1], or n - 1 at
-    the last point."""
-    lo, hi = 0, x.size
+    the last point (``searchsorted(x, p, side="right") - 1``)."""
+    lo, hi = 0, x.size  # the first index with x[idx] > p is in [lo, hi]
     while lo < hi:
         mid = (lo + hi) >> 1
         if x[mid] <= p:
@@ -57,6 +39,17 @@ def _interp_cell(x: FloatArray, p: float) -> int:
         else:
             hi = mid
     return lo - 1
+
+
+@numba.njit(inline="always", **_JIT)
+def _cell(x: FloatArray, p: float) -> int:
+    """``clip(searchsorted(x, p, side="right") - 1, 0, n - 2)`` for x[0] <= p <= x[-1]."""
+    i = _interp_cell(x, p)
+    if i > x.size - 2:
+        i = x.size - 2
+    if i < 0:
+        i = 0
+    return i
 
 
 @numba.njit(**_JIT)
