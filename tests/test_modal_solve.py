@@ -3,13 +3,17 @@
 should be.
 
 Reference: the direct solve (assembled matrix, Gaussian elimination with partial
-pivoting), the kernel's method before Woodbury and the iteration were added.  Tolerance
-1e-10 of the largest value: each way solves the same linear system to round-off (about 1e-15
-relative per step; the iteration stops when a sweep changes no coordinate by more than 1e-14
-of the largest one), and Newmark's recursion carries a step's round-off forward without
-amplifying it (unconditionally stable, average acceleration), so over the 10³-10⁴ steps of
-these events the histories can drift apart by at most some 1e-12; 1e-10 leaves a factor of
-100 and still catches any real error (a wrong term of eq. 2 shifts the response by percent).
+pivoting), the kernel's method before Woodbury and the iteration were added.
+
+Tolerances, of the largest value of each history: each way solves the same linear system to
+round-off (about 1e-15 relative per step; the iteration stops when a sweep changes no
+coordinate by more than 1e-14 of the largest one), and Newmark's recursion (average
+acceleration, unconditionally stable) carries a step's round-off forward without
+amplifying it.  Measured over the 10²-10³ steps of these events: q, z, z̈ and the contact
+forces within 1e-12, so 1e-10 for them.  The modal rates come from differences of q,
+q̈ = a0 (q_n+1 − q_n) − …, with a0 = 4/Δt² and Δt = 2 ms: that multiplies the round-off of q
+(relative to a q̈ dominated by the higher modes) to 2e-11 for q̇ and 5e-11 for q̈, so 1e-9
+for them.  A real error (a wrong term of eq. 2) shifts every history by percent.
 """
 
 from __future__ import annotations
@@ -23,6 +27,8 @@ from bridgevbi.solve.kernels import MODAL_SOLVES, _locate, _locate_from
 from bridgevbi.solve.solvers import modal_solve_counts, solve_coupled
 
 TOLERANCE = 1e-10
+#: the modal velocity and acceleration: differences of q (docstring)
+RATE_TOLERANCE = 1e-9
 
 # the soft deck is meant to be outside the usual range (its InputWarning says so)
 pytestmark = pytest.mark.filterwarnings("ignore::bridgevbi.errors.InputWarning")
@@ -107,7 +113,8 @@ def test_every_way_agrees_with_the_direct_solve(case):
     for way, res in results.items():
         for field in ("q", "q_velocity", "q_acceleration", "z", "z_acceleration", "contact_force"):
             err = _close(getattr(res, field), getattr(ref, field))
-            assert err <= TOLERANCE, f"{name}, {way}: {field} differs by {err:.2e} of its largest value"
+            tol = RATE_TOLERANCE if field in ("q_velocity", "q_acceleration") else TOLERANCE
+            assert err <= tol, f"{name}, {way}: {field} differs by {err:.2e} of its largest value"
 
 
 def test_auto_takes_the_expected_way(case):
