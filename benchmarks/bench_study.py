@@ -12,8 +12,8 @@ solve stage's ``samples.nc`` attributes, :mod:`bridgevbi.study.timing`):
   the solve stage;
 - the jobs by stage (wall, CPU, peak memory), with the start-up and import cost of a stage
   job measured separately (a fresh interpreter importing the stage's modules);
-- inside the solve: kernel, the rest of simulate() (set-up, static response, recovery),
-  the summaries, and dask and I/O.
+- inside the solve: kernel, the rest of each sample's solve (set-up, road, responses), the
+  summaries, encoding and first imports on the workers, and dask, I/O and idle.
 
 Prints measured figures only; the targets are in the README of this folder.
 """
@@ -107,11 +107,9 @@ def report(name: str, config: Path | None, cores: int) -> None:
     solve_core = slots * float(a["solve_wall_time_s"])
     parts = {
         "kernel (time integration)": kernel,
-        "rest of simulate() (set-up, static response, recovery, labelling)": simulate - kernel,
-        "summaries and encoding on the workers": float(a["worker_summary_time_s"]),
-        "the rest of the workers' chunks (imports at a worker's first chunk)": float(a["worker_time_s"])
-        - simulate
-        - float(a["worker_summary_time_s"]),
+        "rest of a sample's solve (set-up, road, static and dynamic responses)": simulate - kernel,
+        # worker_summary_time_s is the chunks' time outside the samples' solves
+        "summaries, encoding and first imports on the workers": float(a["worker_summary_time_s"]),
         "dask, I/O and idle (the slots' time outside the chunks)": solve_core - float(a["worker_time_s"]),
     }
     print(

@@ -129,7 +129,7 @@ def test_auto_takes_the_expected_way(case):
     forced = results["iteration"].modal_solves
     assert forced["iteration"] + forced["fallback"] == loaded
     if expected == "iteration":
-        # the default study's regime: few sweeps per step (round-off in 4-6 measured)
+        # the default study's regime: few sweeps per step (4 measured here, 4-6 in bench_solver)
         assert forced["sweeps"] / forced["iteration"] <= 8
 
 

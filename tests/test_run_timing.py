@@ -66,3 +66,17 @@ def test_no_benchmark_file_is_an_error(tmp_path):
 def test_read_benchmark_reads_snakemake_columns(tmp_path):
     b = read_benchmark(_bench(tmp_path / "x.tsv", 3.25, 1.7e9, cpu=2.5))
     assert (b["wall_s"], b["cpu_s"], b["max_rss_mb"], b["end"]) == (3.25, 2.5, 100.5, 1.7e9)
+
+
+def test_a_run_without_the_solve_gives_no_ratio(tmp_path):
+    """A rerun of the tables alone: samples.nc's kernel time belongs to an earlier run, so
+    the table gives no ratio rather than the tables' wall over that kernel time."""
+    t = 1.7e9
+    files = {
+        "solve": _bench(tmp_path / "s.tsv", 10.0, t - 3600.0),
+        "tables": _bench(tmp_path / "t.tsv", 2.0, t),
+    }
+    table, summary = study_timing(files, kernel_time_s=8.0, cores=2)
+    assert list(table.index) == ["tables"]
+    assert np.isnan(summary["ratio"]) and np.isnan(summary["kernel_time_s"])
+    assert "No ratio: the solve stage did not run" in study_timing_markdown(table, summary)

@@ -340,10 +340,11 @@ class ModalBridge:
     def influence_tables(
         self, response: str, lane: int, stations: ArrayLike
     ) -> tuple[bool, FloatArray, FloatArray, FloatArray]:
-        """What :meth:`influence_evaluator` interpolates, as arrays: ``(hermite, x, values,
-        slopes)`` with ``values`` and ``slopes`` (n_x, n_st) where the model gives the
-        lines' slopes (cubic Hermite), else ``values`` (n_st, n_x) and an empty ``slopes``
-        (linear).  C-contiguous copies, for :func:`bridgevbi.solve.superposition.add_influence`."""
+        """The influence lines of ``response`` at ``stations`` of one lane as arrays:
+        ``(hermite, x, values, slopes)`` with ``values`` and ``slopes`` (n_x, n_st) where the
+        model gives the lines' slopes (cubic Hermite), else ``values`` (n_st, n_x) and an
+        empty ``slopes`` (linear).  C-contiguous copies: what :meth:`influence_evaluator`
+        and :func:`bridgevbi.solve.superposition.add_influence` interpolate."""
         table = self.influence_at(response, lane, stations)
         if response in self.influence_slope:
             slopes = self.influence_slope[response][lane][self.influence_rows(stations)].T
@@ -354,22 +355,19 @@ class ModalBridge:
         self, response: str, lane: int, stations: ArrayLike
     ) -> Callable[[ArrayLike], FloatArray]:
         """:meth:`influence_line` of ``response`` at ``stations`` of one lane as a function
-        of the force positions [m] alone, with the tables looked up once: for the many
-        contacts of an event."""
-        table = self.influence_at(response, lane, stations)
-        x = self.x
-        if response in self.influence_slope:
-            values = table.T
-            slopes = self.influence_slope[response][lane][self.influence_rows(stations)].T
+        of the force positions [m] alone, with the tables looked up once
+        (:meth:`influence_tables`): for the many contacts of an event."""
+        hermite, x, values, slopes = self.influence_tables(response, lane, stations)
+        if hermite:
 
-            def hermite(positions: ArrayLike) -> FloatArray:
+            def cubic(positions: ArrayLike) -> FloatArray:
                 return hermite_interpolate(x, values, slopes, np.asarray(positions, float))
 
-            return hermite
+            return cubic
 
         def linear(positions: ArrayLike) -> FloatArray:
             p = np.asarray(positions, float)
-            return np.stack([np.interp(p, x, row, left=0.0, right=0.0) for row in table], axis=1)
+            return np.stack([np.interp(p, x, row, left=0.0, right=0.0) for row in values], axis=1)
 
         return linear
 

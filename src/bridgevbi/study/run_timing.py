@@ -81,7 +81,8 @@ def study_timing(
         Job label -> its Snakemake benchmark file; missing files are skipped (jobs that
         did not run in any run so far).
     kernel_time_s : float
-        Kernel time [core-s] of the samples solved in the last run (``samples.nc`` attr).
+        Kernel time [core-s] of the samples solved by the solve job (``samples.nc``
+        attr); taken only when that job is of the last run, else the ratios are NaN.
     cores : int
         Cores granted to the run (``--cores``).
     solve_job : str
@@ -110,8 +111,12 @@ def study_timing(
         raise FileNotFoundError("no benchmark file of any job: nothing to time")
     t0 = float(jobs["start"].min())
     wall = float(jobs["end"].max()) - t0
-    per_core = float(kernel_time_s) / int(cores) if kernel_time_s > 0 else np.nan
-    solve_wall = float(jobs.at[solve_job, "wall_s"]) if solve_job in jobs.index else np.nan
+    solved = solve_job in jobs.index
+    # samples.nc's kernel time is that of the solve that wrote it: not of this run when
+    # the solve did not run in it (a rerun of the tables or figures only)
+    kernel = float(kernel_time_s) if solved else np.nan
+    per_core = kernel / int(cores) if kernel > 0 else np.nan
+    solve_wall = float(jobs.at[solve_job, "wall_s"]) if solved else np.nan
     table = pd.DataFrame(
         {
             "start_s": jobs["start"] - t0,
@@ -125,7 +130,7 @@ def study_timing(
         "study_wall_s": wall,
         "job_cpu_s": float(np.nansum(jobs["cpu_s"])),
         "jobs": len(jobs),
-        "kernel_time_s": float(kernel_time_s),
+        "kernel_time_s": kernel,
         "cores": int(cores),
         "ratio": wall / per_core,
         "solve_wall_s": solve_wall,
@@ -168,4 +173,9 @@ def study_timing_markdown(table: pd.DataFrame, summary: Mapping) -> str:
         "",
         "Not included: Snakemake's own start (config check, job graph) before the first job.",
     ]
+    if not np.isfinite(s["ratio"]):
+        lines.append(
+            "No ratio: the solve stage did not run in the last run, or solved no sample "
+            "(its chunks were reused)."
+        )
     return "\n".join(lines) + "\n"
