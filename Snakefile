@@ -4,6 +4,8 @@
 #   traffic -> bridge_events (modal model, events) -> roughness -> design -> solve (dask)
 #   -> samples.nc
 #   -> tables, figures
+#   with `lifetime`: modal, roughness -> lifetime_static -> lifetime_dynamic (dask) -> extremes
+#   -> extremes_figures
 #   (`snakemake --cores 2 --report report.html` afterwards collects figures and tables)
 
 # A study given with --configfile stands alone: what it omits takes the schema default
@@ -21,6 +23,7 @@ include: "workflow/rules/design.smk"
 include: "workflow/rules/solve.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/scenarios.smk"
+include: "workflow/rules/lifetime.smk"
 
 
 report: "workflow/report/workflow.rst"
@@ -35,3 +38,6 @@ rule all:
         rules.history_figures.output,
         rules.study_timing.output,
         expand(f"{RESULTS_DIR}/events/{{scenario}}.nc", scenario=config["scenarios"]),
+        # the lifetime stages, with the `lifetime` key
+        rules.extremes.output if LIFETIME else [],
+        rules.extremes_figures.output if LIFETIME else [],

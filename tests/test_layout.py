@@ -35,6 +35,7 @@ DEFERRED = {
     "bridgevbi.study.roughness": "scipy.signal, only for the periodogram check",
     "bridgevbi.study.pipeline": "scipy.stats (sampler, tables), matplotlib (figures), "
     "scipy.linalg (beam): each stage job loads only its own",
+    "bridgevbi.study.lifetime": "matplotlib, only in the lifetime figures job",
 }
 
 

@@ -46,6 +46,8 @@ EXCEPTIONS = {
     # the study's configuration (the workflow's config schema) as its own module reads it
     ("study/pipeline.py", "lane"),
     ("study/pipeline.py", "method"),  # traffic[].events.method: presence
+    # a table's own attribute (the confidence of its intervals), not lifetime.confidence
+    ("study/tables.py", "confidence"),
 }
 
 #: The study config schema (a Snakemake workflow file, beside the package's own schemas).

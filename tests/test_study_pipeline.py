@@ -77,7 +77,7 @@ def test_stage_errors_is_one_line_for_bad_input_and_a_traceback_for_bugs(tmp_pat
 
 
 def test_seed_streams_are_those_of_the_study_seed():
-    """The three streams keep the numbers they drew before they were named: traffic stream
+    """The streams keep the numbers they drew before they were named: traffic stream
     t of n is the first word of SeedSequence(seed).spawn(2)[0].spawn(n)[t], the solve root
     is .spawn(2)[1], roughness realization r of class C on bridge 1 is spawn key (2, 1, 2, r)."""
     import numpy as np
@@ -93,7 +93,10 @@ def test_seed_streams_are_those_of_the_study_seed():
             np.testing.assert_array_equal(got.generate_state(4), want.generate_state(4))
         want = np.random.SeedSequence(study_seed, spawn_key=(2, 1, 2, 5)).generate_state(4)
         np.testing.assert_array_equal(seeds.roughness_seed(study_seed, 1, "C", 5).generate_state(4), want)
-    assert [s.spawn_key for s in seeds.STREAMS.values()] == [(0,), (1,), (2,)]
+    assert [s.spawn_key for s in seeds.STREAMS.values()] == [(0,), (1,), (2,), (3,)]
+    # lifetime block b: the first word of spawn key (3, b), whatever the record's length
+    want = int(np.random.SeedSequence(11, spawn_key=(3, 7)).generate_state(1, dtype=np.uint32)[0])
+    assert seeds.lifetime_block_seed(11, 7) == want
     assert all(s.doc for s in seeds.STREAMS.values())
 
 

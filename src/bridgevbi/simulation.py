@@ -490,7 +490,7 @@ def prepare_road(setup: EventSetup, sc: Scenario, rng: np.random.Generator | Non
     )
 
     stations = np.asarray(
-        output.stations if output.stations is not None else _default_stations(bridge, spans), float
+        output.stations if output.stations is not None else default_stations(bridge, spans), float
     )
     if np.any(stations < bridge.start) or np.any(stations > bridge.end):
         raise ScenarioError(
@@ -544,7 +544,7 @@ def prepare_road(setup: EventSetup, sc: Scenario, rng: np.random.Generator | Non
     )
 
 
-def _default_stations(bridge: ModalBridge, spans: Sequence[float] | None) -> FloatArray:
+def default_stations(bridge: ModalBridge, spans: Sequence[float] | None) -> FloatArray:
     """Each span's midpoint [m]; an imported model must say where its supports are (file
     attribute, or stations where every mode vanishes), else the stations are required: the
     deck midpoint of a two-span deck is the pier, where the displacement DAF is 0/0."""

@@ -7,7 +7,7 @@ from snakemake.utils import validate
 
 from bridgevbi.errors import ScenarioError
 from bridgevbi.study.config import check_study_config, load_study_schema
-from bridgevbi.study.pipeline import FIGURES, study_tables
+from bridgevbi.study.pipeline import EXTREME_FIGURES, FIGURES, study_tables
 
 #: The figures drawn from samples.nc alone (rule figures); the others need the design and
 #: the roads (rule history_figures).
@@ -31,6 +31,8 @@ validate(config, schema="../schemas/config.schema.yaml", set_default=True)
 #: the study's tables (a grillage deck adds the girder table)
 TABLES = study_tables(config)
 
+#: whether the study has the lifetime stages (rules/lifetime.smk)
+LIFETIME = config.get("lifetime") is not None
 STUDY = config["study"]
 RESULTS_DIR = config["results_dir"]
 RESULTS = f"{RESULTS_DIR}/{STUDY}"

@@ -195,3 +195,134 @@ properties:
     items: {type: string, pattern: "^[A-Za-z0-9_.-]+$"}
     default: []
     description: Optional single-event scenarios under config/scenarios/ (without .yaml) simulated into results/events/.
+  lifetime:
+    # no default: Snakemake's default filling would descend into a null and fail
+    type: object
+    additionalProperties: false
+    description: >-
+      A lifetime of traffic (issue 12): a record of duration_days drawn block by block by the
+      sampler of one traffic entry, its static load effects through each bridge's influence
+      lines (block maxima, peaks over a threshold, fatigue), its critical events solved with the
+      coupled engine, and the extreme-value statistics of both: results/<study>/extremes/ and
+      the tables extremes.{csv,md} and fatigue.{csv,md}. Beams only (built-in or imported).
+      Without the key (the default) the study has no lifetime stages.
+    properties:
+      traffic:
+        type: [string, "null"]
+        default: null
+        description: >-
+          Name of the traffic entry whose sampler draws the record (its n_vehicles are replaced
+          by the block's duration, so its gaps and speeds set the daily flow); null: the first
+          entry with a sampler.
+      duration_days:
+        type: number
+        exclusiveMinimum: 0
+        default: 30
+        description: Length of the record [days of 86400 s of the sampler's stream]; at least 10 blocks.
+      block_days:
+        type: number
+        exclusiveMinimum: 0
+        default: 1
+        description: Length of a block whose maximum is kept [days].
+      days_per_year:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 366
+        default: 365
+        description: >-
+          Days of this traffic in a year, for return periods (250 for weekday truck traffic,
+          as BTLS studies often take).
+      return_periods_years:
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+        minItems: 1
+        default: [75, 100, 1000]
+        description: Return periods of the characteristic effects [years].
+      critical_events_per_block:
+        type: integer
+        minimum: 1
+        default: 3
+        description: >-
+          k: each block's events with the k largest static peaks at each station and response
+          are solved with dynamics; the dynamic block maximum is the largest of them.
+      threshold_quantile:
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        default: 0.25
+        description: >-
+          The GPD threshold of the static event peaks is this quantile of the static block
+          maxima (about -ln(q) exceedances per block on average), raised where needed to the
+          level above which the kept peaks are complete.
+      top_events_per_block:
+        type: integer
+        minimum: 1
+        default: 10
+        description: Largest static event peaks kept per block and station, for the peaks over a threshold.
+      time_step:
+        type: number
+        exclusiveMinimum: 0
+        default: 0.02
+        description: >-
+          Grid step of the static pass [s]; an axle crossing a station is missed by up to half a
+          step of travel (0.2 m at 80 km/h and 0.02 s).
+      road_classes:
+        type: [array, "null"]
+        items: {enum: [A, B, C, D, E, F, G, H]}
+        default: null
+        description: "Road classes of the dynamic solves (a subset of road_classes); null: all of them."
+      fatigue_events_per_block:
+        type: integer
+        minimum: 0
+        default: 2
+        description: >-
+          Events drawn per block (with replacement, probability proportional to their cubed
+          static moment peak) and solved for the dynamic fatigue factor; used with fatigue.
+      confidence:
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        default: 0.95
+        description: Confidence level of the return-level, ratio and fatigue-factor intervals.
+      bootstrap_samples:
+        type: integer
+        minimum: 0
+        default: 200
+        description: Bootstrap resamples of the blocks for the dynamic ratio's and the fatigue factor's intervals.
+  fatigue:
+    type: object
+    additionalProperties: false
+    description: >-
+      Fatigue of the lifetime record (with lifetime): rainflow counting of the bending-moment
+      stress histories, Miner damage on an EN 1993-1-9 S-N curve, the dynamic fatigue factor.
+      Without the key (the default): no fatigue.
+    required: [section_modulus]
+    properties:
+      detail_category:
+        type: number
+        exclusiveMinimum: 0
+        default: 71
+        description: >-
+          EN 1993-1-9 detail category, the stress range [MPa] at 2e6 cycles (160, 140, 125,
+          112, 100, 90, 80, 71, 63, 56, 50, 45, 40 or 36 in the standard's tables).
+      section_modulus:
+        description: >-
+          Elastic section modulus W [m^3] of the detail's fibre (stress = moment / W): one
+          value, or per bridge {name: value or [one per station]}.
+        oneOf:
+          - {type: number, exclusiveMinimum: 0}
+          - type: object
+            additionalProperties:
+              oneOf:
+                - {type: number, exclusiveMinimum: 0}
+                - {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1}
+      gamma_mf:
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0
+        description: Partial factor of the fatigue strength (EN 1993-1-9 Table 3.1; 1.0 the characteristic curve).
+      gamma_ff:
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0
+        description: Partial factor on the stress ranges.

@@ -52,6 +52,14 @@ def event_peaks(table: pd.DataFrame, summary: pd.DataFrame, tables: InfluenceTab
     t0 = float(np.floor(start.min() / dt) * dt) if start.size else 0.0
     n_steps = int(np.ceil((end.max() - t0) / dt)) + 2 if start.size else 1
     history = static_history(crossings, tables, t0, dt, n_steps)
+    return window_peaks(history, t0, dt, start, end)
+
+
+def window_peaks(history: FloatArray, t0: float, dt: float, start: FloatArray, end: FloatArray) -> FloatArray:
+    """The effect of largest magnitude, signed, of a static history (n_steps, n_st) on the
+    grid t0 + k dt [s] within each window [start, end] [s] (one step either side, so that
+    a window shorter than a step still holds one)."""
+    n_steps = history.shape[0]
     k0 = np.clip(np.floor((start - t0) / dt).astype(np.int64), 0, n_steps - 1)
     k1 = np.clip(np.ceil((end - t0) / dt).astype(np.int64) + 1, 1, n_steps)
     out = np.zeros((start.size, history.shape[1]))

@@ -51,6 +51,11 @@ FloatArray = NDArray[np.float64]
 #: exists (Coles 2001, §3.3.2 and §4.3.2); fits are kept above it.
 _SHAPE_MIN = -1.0
 
+#: A profile-likelihood bound farther than this many yardsticks (the larger of the scale
+#: and the level's distance from the location) from the estimate is reported as unbounded
+#: (NaN): so far out the data do not bound that side.
+_UNBOUNDED = 1e4
+
 #: Shapes |ξ| below this are treated as the ξ → 0 limit in (2) and (3) (relative error of
 #: the expansion below 1e-12 over the probabilities of a return level).
 _XI_ZERO = 1e-9
@@ -182,24 +187,36 @@ def _checked(values: ArrayLike, minimum: int, what: str) -> FloatArray:
 def fit_gev(block_maxima: ArrayLike) -> GEVFit:
     """Maximum-likelihood GEV (eq. 1) of ``block_maxima`` (at least 10)."""
     x = _checked(block_maxima, 10, "block_maxima")
+    # fitted to the standardised maxima (x − m)/s, so that the simplex's absolute
+    # tolerances mean the same for moments in N m as for displacements in m; the law is
+    # location-scale: μ = m + s μ', σ = s σ', ξ = ξ', log L = log L' − n log s
+    m, s = float(np.mean(x)), float(np.std(x))
+    xs = (x - m) / s
     # start from the Gumbel moments, then polish with the full likelihood: scipy's fit
     # alone can stop at a poor local optimum for small samples
-    scale0 = float(np.std(x) * np.sqrt(6.0) / np.pi)
-    loc0 = float(np.mean(x) - 0.5772 * scale0)
+    scale0 = float(np.sqrt(6.0) / np.pi)
+    loc0 = -0.5772 * scale0
     best = None
     for shape0 in (0.0, 0.1, -0.1):
         with np.errstate(invalid="ignore"):
             res = scipy.optimize.minimize(
-                lambda p: _gev_nll(x, p[0], np.exp(p[1]), p[2]) if p[2] > _SHAPE_MIN else np.inf,
+                lambda p: _gev_nll(xs, p[0], np.exp(p[1]), p[2]) if p[2] > _SHAPE_MIN else np.inf,
                 [loc0, np.log(scale0), shape0],
                 method="Nelder-Mead",
-                options={"xatol": 1e-10, "fatol": 1e-12, "maxiter": 20000, "maxfev": 20000},
+                options={"xatol": 1e-8, "fatol": 1e-10, "maxiter": 20000, "maxfev": 20000},
             )
         if np.isfinite(res.fun) and (best is None or res.fun < best.fun):
             best = res
     assert best is not None
     loc, log_scale, shape = best.x
-    return GEVFit(float(loc), float(np.exp(log_scale)), float(shape), x.size, -float(best.fun), x)
+    return GEVFit(
+        float(m + s * loc),
+        float(s * np.exp(log_scale)),
+        float(shape),
+        x.size,
+        -float(best.fun) - x.size * np.log(s),
+        x,
+    )
 
 
 def fit_gpd(values: ArrayLike, threshold: float, rate: float) -> GPDFit:
@@ -208,14 +225,18 @@ def fit_gpd(values: ArrayLike, threshold: float, rate: float) -> GPDFit:
     record's duration)."""
     x = np.asarray(values, float).ravel()
     excess = _checked(x[x > threshold] - threshold, 10, "exceedances")
+    # fitted to the excesses over their mean s (scale-free tolerances, as in fit_gev):
+    # σ = s σ', log L = log L' − n log s
+    s = float(np.mean(excess))
+    es = excess / s
     best = None
     for shape0 in (0.0, 0.1, -0.1):
         with np.errstate(invalid="ignore"):
             res = scipy.optimize.minimize(
-                lambda p: _gpd_nll(excess, np.exp(p[0]), p[1]) if p[1] > _SHAPE_MIN else np.inf,
-                [np.log(np.mean(excess)), shape0],
+                lambda p: _gpd_nll(es, np.exp(p[0]), p[1]) if p[1] > _SHAPE_MIN else np.inf,
+                [0.0, shape0],
                 method="Nelder-Mead",
-                options={"xatol": 1e-10, "fatol": 1e-12, "maxiter": 20000, "maxfev": 20000},
+                options={"xatol": 1e-8, "fatol": 1e-10, "maxiter": 20000, "maxfev": 20000},
             )
         if np.isfinite(res.fun) and (best is None or res.fun < best.fun):
             best = res
@@ -223,11 +244,11 @@ def fit_gpd(values: ArrayLike, threshold: float, rate: float) -> GPDFit:
     log_scale, shape = best.x
     return GPDFit(
         float(threshold),
-        float(np.exp(log_scale)),
+        float(s * np.exp(log_scale)),
         float(shape),
         excess.size,
         float(rate),
-        -float(best.fun),
+        -float(best.fun) - excess.size * np.log(s),
         excess,
     )
 
@@ -248,8 +269,12 @@ def _profile_interval(
     optimum (continuation): started from the overall optimum instead, a z far from the
     estimate puts the start outside the law's support (its data beyond the lower end of a
     ξ > 0 law) and the search stops there, not at the χ² crossing.  The crossing is then
-    bracketed and bisected, each z starting from the inner end's optimum.  A side with no
-    crossing within 60 growing steps (about 10⁸ σ) is unbounded (NaN).
+    bracketed and found by Brent's method, each z starting from the inner end's optimum, and
+    checked to lie on the level (or, where the profile falls too steeply for that, to
+    cross it within 10⁻⁶ of the yardstick).  A side with no
+    crossing within :data:`_UNBOUNDED` scales of the estimate is unbounded (NaN): so far out
+    the profile is flat to round-off and a bound there says only that the data do not
+    bound that side (a short record of heavy-tailed maxima).
 
     Raises
     ------
@@ -260,26 +285,32 @@ def _profile_interval(
     bounds = []
     for side in (-1.0, 1.0):
         step, inner, inner_start, found = 0.1 * spread, estimate, np.asarray(start, float), np.nan
-        for _ in range(60):  # steps growing by 1.4, to about 1e8 spreads in all
+        for _ in range(60):  # steps growing by 1.4
             outer = inner + side * step
+            if abs(outer - estimate) > _UNBOUNDED * spread:
+                break  # the data do not bound this side: NaN
             value, optimum = profile(outer, inner_start)
             if not np.isfinite(value):
                 step *= 0.5  # too far for the start: a smaller step from the same point
                 continue
             if log_likelihood - value - limit > 0:
-                lo_z, hi_z, lo_start = inner, outer, inner_start
-                for _ in range(80):
-                    mid = 0.5 * (lo_z + hi_z)
-                    v_mid, o_mid = profile(mid, lo_start)
-                    if np.isfinite(v_mid) and log_likelihood - v_mid - limit <= 0:
-                        lo_z, lo_start = mid, o_mid
-                    else:
-                        hi_z = mid
-                    if abs(hi_z - lo_z) <= 1e-9 * spread:
-                        break
-                found = 0.5 * (lo_z + hi_z)
+                lo_start = inner_start
+
+                def gap(z: float, lo_start: FloatArray = lo_start) -> float:
+                    v, _ = profile(z, lo_start)
+                    # outside the support from this start: beyond the crossing
+                    return log_likelihood - v - limit if np.isfinite(v) else 1.0
+
+                # Brent's method on the one-step bracket (10 or so profiles against the 30
+                # of bisection to the same 1e-7 of the scale)
+                found = float(scipy.optimize.brentq(gap, inner, outer, xtol=1e-7 * spread))
                 check, _ = profile(found, lo_start)
-                if not abs(log_likelihood - check - limit) <= 1e-3:
+                # where the profile falls steeply (a ξ < 0 law's end point meeting the
+                # largest value) the level cannot be met to 1e-3 in log L: the bound is
+                # then checked as a crossing within 1e-6 of the yardstick instead
+                delta = 1e-6 * spread
+                steep = gap(found - side * delta) <= 1e-3 and gap(found + side * delta) > 0
+                if not (abs(log_likelihood - check - limit) <= 1e-3 or steep):
                     raise RuntimeError(
                         f"profile likelihood: the interval bound {found:.6g} is not at the "
                         f"chi-square level (gap {log_likelihood - check - limit:.3g})"
@@ -314,13 +345,16 @@ def gev_return_level_interval(
                 start,
                 args=(z,),
                 method="Nelder-Mead",
-                options={"xatol": 1e-9, "fatol": 1e-11, "maxiter": 4000},
+                options={"xatol": 1e-7, "fatol": 1e-9, "maxiter": 4000},
             )
         return -float(res.fun), np.asarray(res.x, float)
 
     estimate = fit.return_level(period, blocks_per_period)
     start = np.array([np.log(fit.scale), fit.shape])
-    return _profile_interval(estimate, fit.log_likelihood, profile, start, fit.scale, confidence)
+    # the march's yardstick: the level's own distance from the bulk where that exceeds the
+    # scale (a heavy tail puts z_T many scales out, and its interval with it)
+    spread = max(fit.scale, abs(estimate - fit.location))
+    return _profile_interval(estimate, fit.log_likelihood, profile, start, spread, confidence)
 
 
 def gpd_return_level_interval(fit: GPDFit, period: float, confidence: float = 0.95) -> tuple[float, float]:
@@ -348,9 +382,8 @@ def gpd_return_level_interval(fit: GPDFit, period: float, confidence: float = 0.
         return -float(res.fun), np.array([res.x])
 
     estimate = fit.return_level(period)
-    return _profile_interval(
-        estimate, fit.log_likelihood, profile, np.array([fit.shape]), fit.scale, confidence
-    )
+    spread = max(fit.scale, abs(estimate - fit.threshold))  # as in gev_return_level_interval
+    return _profile_interval(estimate, fit.log_likelihood, profile, np.array([fit.shape]), spread, confidence)
 
 
 def mean_residual_life(values: ArrayLike, thresholds: ArrayLike, confidence: float = 0.95) -> FloatArray:

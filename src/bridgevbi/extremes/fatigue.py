@@ -27,9 +27,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 import rainflow
 from numpy.typing import ArrayLike, NDArray
+
+from bridgevbi._jit import JIT as _JIT
 
 FloatArray = NDArray[np.float64]
 
@@ -81,14 +84,65 @@ class SNCurve:
         return np.where(ds >= d, high, np.where(ds >= cut, low, np.inf))
 
 
+def turning_points(history: ArrayLike) -> FloatArray:
+    """The history's peaks and valleys with its two ends, NaN samples dropped: what the
+    rainflow count depends on (ASTM E1049-85 §3.1.5 counts reversals only).  Vectorised,
+    so that a day of a static history (millions of samples, mostly an empty deck) reaches
+    the counting loop as the few points it needs."""
+    x = np.asarray(history, float).ravel()
+    x = x[np.isfinite(x)]
+    if x.size < 3:
+        return x
+    out = np.empty(x.size)
+    return out[: _turning_points(x, out)].copy()
+
+
+@numba.njit(**_JIT)
+def _turning_points(x: FloatArray, out: FloatArray) -> int:
+    """The first point, every change of slope sign (a plateau counts once, at its start)
+    and the last point of ``x`` into ``out``; returns their number.  One pass: a day's
+    static history is millions of samples."""
+    n = 0
+    out[n] = x[0]
+    n += 1
+    slope = 0.0
+    last = x[0]
+    for i in range(1, x.size):
+        d = x[i] - last
+        if d == 0.0:
+            continue
+        s = 1.0 if d > 0.0 else -1.0
+        if slope != 0.0 and s != slope:
+            out[n] = last
+            n += 1
+        slope = s
+        last = x[i]
+    if last != out[n - 1] or n == 1:
+        out[n] = last
+        n += 1
+    return n
+
+
+def damage_along(history: ArrayLike, curve: SNCurve, scale: ArrayLike = 1.0, axis: int = 0) -> FloatArray:
+    """Miner's damage of each history along ``axis`` of an array (e.g. (time, station)
+    moments with ``scale`` per station, broadcast against the other axes)."""
+    x = np.moveaxis(np.asarray(history, float), axis, -1)
+    factors = np.broadcast_to(np.asarray(scale, float), x.shape[:-1])
+    out = np.zeros(x.shape[:-1])
+    for idx in np.ndindex(out.shape):
+        out[idx] = miner_damage(x[idx], curve, float(factors[idx]))
+    return out
+
+
 def rainflow_cycles(history: ArrayLike) -> tuple[FloatArray, FloatArray]:
     """Rainflow cycles of a history (ASTM E1049-85 §5.4.4): ranges and counts (1 a full
     cycle, 0.5 a half cycle), in the history's unit.  NaN samples (steps the event did not
     simulate) are dropped."""
-    x = np.asarray(history, float).ravel()
-    x = x[np.isfinite(x)]
-    if x.size < 2:
+    x = turning_points(history)
+    if x.size < 2 or (x.size == 2 and x[0] == x[1]):
         return np.zeros(0), np.zeros(0)
+    if x.size == 2:  # one range, a half cycle (the package needs a third point to see it)
+        return np.array([abs(x[1] - x[0])]), np.array([0.5])
     pairs = rainflow.count_cycles(x)
     if not pairs:
         return np.zeros(0), np.zeros(0)

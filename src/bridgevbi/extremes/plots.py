@@ -43,10 +43,16 @@ def plot_return_levels(
     unit: tuple[str, float] = ("kN m", 1e-3),
     confidence: float = 0.95,
     path: str | Path | None = None,
+    title: str | None = None,
+    intervals: Mapping[str, Sequence[tuple[float, float]]] | None = None,
 ) -> Figure:
     """Return level against return period [years] of each fit (e.g. static and dynamic),
     with its profile-likelihood interval at ``periods`` and the block maxima at their
-    empirical return periods (Weibull plotting positions i/(n+1))."""
+    empirical return periods (Weibull plotting positions i/(n+1)).
+
+    ``intervals`` gives the (lower, upper) bound at each period per fit where they are
+    already known (the study's statistics); otherwise they are computed here.  A NaN
+    bound (unbounded, or a failed search) is drawn as no bar on that side."""
     fig, ax = _figure((6.4, 4.2))
     name, factor = unit
     grid = np.geomspace(1.0 / blocks_per_year * 1.5, max(periods) * 1.5, 80)
@@ -54,10 +60,17 @@ def plot_return_levels(
         color = f"C{k}"
         levels = [fit.return_level(t, blocks_per_year) for t in grid]
         ax.plot(grid, factor * np.asarray(levels), color=color, label=f"{label}: GEV (ξ = {fit.shape:.3f})")
-        for t in periods:
-            lo, hi = gev_return_level_interval(fit, t, blocks_per_year, confidence)
+        for m, t in enumerate(periods):
+            if intervals is not None and label in intervals:
+                lo, hi = intervals[label][m]
+            else:
+                try:
+                    lo, hi = gev_return_level_interval(fit, t, blocks_per_year, confidence)
+                except RuntimeError:
+                    lo, hi = np.nan, np.nan
             z = fit.return_level(t, blocks_per_year)
             upper = hi if np.isfinite(hi) else z
+            lo = lo if np.isfinite(lo) else z
             ax.errorbar(
                 [t * 1.08**k],  # side by side, not on top of each other
                 [factor * z],
@@ -75,8 +88,12 @@ def plot_return_levels(
     ax.set_ylabel(f"Return level [{name}]")
     ax.grid(alpha=0.3, which="both")
     ax.legend(
-        fontsize="small", title=f"bars: {100 * confidence:g} % profile intervals", title_fontsize="small"
+        fontsize="small",
+        title=f"points: block maxima; bars: {100 * confidence:g} % profile intervals",
+        title_fontsize="small",
     )
+    if title:
+        ax.set_title(title, fontsize="medium")
     return _save(fig, path)
 
 
@@ -84,6 +101,15 @@ def plot_qq(fit: GEVFit, unit: tuple[str, float] = ("kN m", 1e-3), path: str | P
     """Empirical against fitted quantiles of the block maxima (plotting positions
     i/(n+1)); on the diagonal where the GEV describes them."""
     fig, ax = _figure((4.6, 4.4))
+    name, _ = unit
+    _qq(ax, fit, unit)
+    ax.set_ylabel(f"Block maximum [{name}]")
+    ax.legend(fontsize="small")
+    return _save(fig, path)
+
+
+def _qq(ax: Axes, fit: GEVFit, unit: tuple[str, float]) -> None:
+    """The QQ points of ``fit`` and the 1:1 line on ``ax``."""
     name, factor = unit
     data = np.sort(fit.data)
     model = fit.quantile(np.arange(1, data.size + 1) / (data.size + 1))
@@ -91,10 +117,7 @@ def plot_qq(fit: GEVFit, unit: tuple[str, float] = ("kN m", 1e-3), path: str | P
     lims = [factor * min(model.min(), data.min()), factor * max(model.max(), data.max())]
     ax.plot(lims, lims, color="0.4", linewidth=1, label="1:1")
     ax.set_xlabel(f"GEV quantile [{name}]")
-    ax.set_ylabel(f"Block maximum [{name}]")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize="small")
-    return _save(fig, path)
 
 
 def plot_mean_residual_life(
@@ -103,6 +126,7 @@ def plot_mean_residual_life(
     chosen: float | None = None,
     unit: tuple[str, float] = ("kN m", 1e-3),
     path: str | Path | None = None,
+    title: str | None = None,
 ) -> Figure:
     """Mean excess e(u) over the threshold u with its 95 % interval; above a threshold where
     the GPD holds it is linear in u (``chosen``, drawn as a vertical line)."""
@@ -124,4 +148,76 @@ def plot_mean_residual_life(
     ax.set_ylabel(f"Mean excess over u [{name}]")
     ax.grid(alpha=0.3)
     ax.legend(fontsize="small")
+    if title:
+        ax.set_title(title, fontsize="medium")
+    return _save(fig, path)
+
+
+def plot_qq_panels(
+    fits: Mapping[str, GEVFit],
+    unit: tuple[str, float] = ("kN m", 1e-3),
+    path: str | Path | None = None,
+    title: str | None = None,
+) -> Figure:
+    """:func:`plot_qq` of several fits (static, each road class's dynamic) side by side."""
+    n = max(len(fits), 1)
+    fig = Figure(figsize=(3.2 * n + 0.4, 3.6), layout="constrained")
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(1, n, squeeze=False)[0]
+    name, _ = unit
+    for ax, (label, fit) in zip(axes, fits.items()):
+        _qq(ax, fit, unit)
+        ax.set_title(f"{label} ({fit.data.size} blocks, ξ = {fit.shape:.3f})", fontsize="small")
+    axes[0].set_ylabel(f"Block maximum [{name}]")
+    if title:
+        fig.suptitle(title, fontsize="medium")
+    return _save(fig, path)
+
+
+def plot_dynamic_vs_static(
+    static: ArrayLike,
+    dynamic: Mapping[str, ArrayLike],
+    unit: tuple[str, float] = ("kN m", 1e-3),
+    path: str | Path | None = None,
+    title: str | None = None,
+) -> Figure:
+    """Each block's dynamic maximum against its static one (one colour per road class),
+    with the lines of ratio 1 and of the blocks' median ratio per class."""
+    fig, ax = _figure((5.6, 4.6))
+    name, factor = unit
+    s = np.asarray(static, float)
+    hi = np.nanmax(s)
+    for k, (label, values) in enumerate(dynamic.items()):
+        d = np.asarray(values, float)
+        ok = np.isfinite(s) & np.isfinite(d)
+        median = float(np.median(d[ok] / s[ok])) if ok.any() else np.nan
+        ax.plot(
+            factor * s[ok],
+            factor * d[ok],
+            "o",
+            markersize=3,
+            color=f"C{k}",
+            alpha=0.7,
+            label=f"class {label}: median ratio {median:.3f}",
+        )
+        hi = max(hi, np.nanmax(d) if ok.any() else hi)
+        if np.isfinite(median):
+            ax.plot([0, factor * hi], [0, factor * hi * median], color=f"C{k}", linewidth=0.8)
+    lo = np.nanmin(s)
+    ax.plot(
+        [factor * lo, factor * hi],
+        [factor * lo, factor * hi],
+        color="0.3",
+        linestyle="--",
+        linewidth=1,
+        label="dynamic = static",
+    )
+    ax.set_xlim(factor * lo * 0.97, factor * hi * 1.02)
+    ax.set_ylim(factor * lo * 0.97, factor * hi * 1.02)
+    ax.set_xlabel(f"Static block maximum [{name}]")
+    ax.set_ylabel(f"Dynamic block maximum [{name}]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize="small")
+    if title:
+        ax.set_title(title, fontsize="medium")
     return _save(fig, path)

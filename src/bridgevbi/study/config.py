@@ -16,6 +16,9 @@ the solve stage after every upstream stage, behind a dask traceback. The checks 
 
 from __future__ import annotations
 
+from typing import Any
+
+import numpy as np
 import yaml
 
 from bridgevbi.config.loading import coerce_numbers
@@ -91,4 +94,153 @@ def check_study_config(config: dict, schema: dict) -> dict:
             config["solver"], load_schema("scenario")["properties"]["solver"], root="solver"
         )
     _stations_on_deck(config["bridges"])
+    _lifetime(config)
     return config
+
+
+def _lifetime(config: dict) -> None:
+    """The lifetime and fatigue keys against the rest of the study: a sampled traffic
+    entry, road classes of the study, beams, and a section modulus per station."""
+    if config.get("fatigue") and config.get("lifetime") is None:
+        raise ScenarioError("fatigue", "needs the lifetime key (fatigue is computed on the lifetime record)")
+    if config.get("lifetime") is None:
+        return
+    check_lifetime(config)
+
+
+# --------------------------------------------------------------------------- lifetime keys
+
+#: Defaults of the ``lifetime`` keys (the schema's, for calls without the workflow).
+LIFETIME_DEFAULTS: dict[str, Any] = {
+    "duration_days": 30.0,
+    "block_days": 1.0,
+    "days_per_year": 365.0,
+    "return_periods_years": [75.0, 100.0, 1000.0],
+    "critical_events_per_block": 3,
+    "threshold_quantile": 0.25,
+    "top_events_per_block": 10,
+    "time_step": 0.02,
+    "fatigue_events_per_block": 2,
+    "confidence": 0.95,
+    "bootstrap_samples": 200,
+}
+#: Defaults of the ``fatigue`` keys.
+FATIGUE_DEFAULTS: dict[str, Any] = {"detail_category": 71.0, "gamma_mf": 1.0, "gamma_ff": 1.0}
+
+
+def lifetime_settings(config: dict) -> dict:
+    """The study's ``lifetime`` keys with their defaults, the sampled ``traffic`` entry
+    they use (default: the first entry with a sampler) and the road classes (default the
+    study's); refuses what the stages cannot run, naming the key."""
+    given = config.get("lifetime")
+    if not isinstance(given, dict):
+        raise ScenarioError("lifetime", "expected a mapping of the lifetime keys")
+    out = {**LIFETIME_DEFAULTS, **{k: v for k, v in given.items() if v is not None}}
+    sampled = [t for t in config["traffic"] if t.get("sampler") is not None and not t.get("wim")]
+    name = out.get("traffic")
+    if name is None:
+        if not sampled:
+            raise ScenarioError(
+                "lifetime.traffic", "the study has no sampled traffic entry to draw a record from"
+            )
+        entry = sampled[0]
+    else:
+        matches = [t for t in sampled if t["name"] == name]
+        if not matches:
+            raise ScenarioError(
+                "lifetime.traffic",
+                f"expected the name of a sampled traffic entry {[t['name'] for t in sampled]}",
+            )
+        entry = matches[0]
+    out["traffic"] = entry["name"]
+    out["sampler"] = dict(entry["sampler"])
+    out["road_classes"] = list(out.get("road_classes") or config["road_classes"])
+    missing = [c for c in out["road_classes"] if c not in config["road_classes"]]
+    if missing:
+        raise ScenarioError(
+            "lifetime.road_classes",
+            f"{missing} not among the study's road_classes (the roughness files have those)",
+        )
+    if out["block_days"] > out["duration_days"]:
+        raise ScenarioError("lifetime.block_days", "expected at most duration_days")
+    n_blocks = n_lifetime_blocks(out)
+    if n_blocks < 10:
+        raise ScenarioError(
+            "lifetime.duration_days",
+            f"{n_blocks} blocks of {out['block_days']:g} days; the GEV fit needs at least 10",
+        )
+    return out
+
+
+def n_lifetime_blocks(settings: dict) -> int:
+    """Whole blocks in the record (a last partial block is left out)."""
+    return int(np.floor(float(settings["duration_days"]) / float(settings["block_days"]) + 1e-9))
+
+
+def fatigue_settings(config: dict, bridge: dict, stations) -> dict | None:
+    """The study's ``fatigue`` keys for ``bridge``: the S–N curve and the stress per moment
+    [MPa per N m] at each station from ``section_modulus`` [m³] (one value, or per bridge
+    ``{name: value or [per station]}``); None without ``fatigue``."""
+    given = config.get("fatigue")
+    if not given:
+        return None
+    f = {**FATIGUE_DEFAULTS, **given}
+    w = f.get("section_modulus")
+    name = bridge["name"]
+    if isinstance(w, dict):
+        if name not in w:
+            raise ScenarioError("fatigue.section_modulus", f"no value for bridge {name!r}")
+        w = w[name]
+    if w is None:
+        raise ScenarioError("fatigue.section_modulus", "required: the elastic section modulus W [m^3]")
+    values = (
+        np.broadcast_to(np.asarray(w, float), (len(stations),)) if np.ndim(w) == 0 else np.asarray(w, float)
+    )
+    if values.shape != (len(stations),) or not np.all(values > 0):
+        raise ScenarioError(
+            "fatigue.section_modulus",
+            f"expected one positive value [m^3], or one per station of bridge {name!r} ({len(stations)})",
+        )
+    return {
+        "curve": {k: float(f[k]) for k in ("detail_category", "gamma_mf", "gamma_ff")},
+        "stress_per_moment": (1.0 / (values * 1e6)).tolist(),
+    }
+
+
+def check_lifetime(config: dict) -> None:
+    """The checks of the lifetime keys that need the rest of the study config (before any
+    job runs): :func:`lifetime_settings`, beams only, and the fatigue section modulus of
+    each bridge (per station where the bridge lists its stations)."""
+    settings = lifetime_settings(
+        {**config, "lifetime": {k: v for k, v in config["lifetime"].items() if v is not None}}
+    )
+    for bridge in config["bridges"]:
+        lifetime_bridge_entry(config, bridge["name"])
+        stations = bridge.get("stations") or bridge.get("spans") or [0.0]
+        w = (config.get("fatigue") or {}).get("section_modulus")
+        if isinstance(w, dict) and isinstance(w.get(bridge["name"]), list) and not bridge.get("stations"):
+            raise ScenarioError(
+                f"fatigue.section_modulus.{bridge['name']}",
+                "a list needs the bridge's stations (one value per station); give one value otherwise",
+            )
+        fatigue_settings(
+            config,
+            bridge,
+            stations
+            if bridge.get("stations")
+            else [0.0] * (len(bridge["spans"]) if bridge.get("spans") else 1),
+        )
+    del settings
+
+
+def lifetime_bridge_entry(config: dict, name: str) -> tuple[int, dict]:
+    for i, b in enumerate(config["bridges"]):
+        if b["name"] == name:
+            if "grillage" in b or "torsional_rigidity" in b:
+                raise ScenarioError(
+                    f"bridges[{name}]",
+                    "the lifetime stages take beams (built-in or imported) only: a spine's or "
+                    "grillage's influence lines per wheel track are not in the static pass yet",
+                )
+            return i, b
+    raise ScenarioError("bridges", f"no bridge named {name!r}")

@@ -52,6 +52,7 @@ from bridgevbi.traffic.events import cut_events, events_to_scenarios
 from bridgevbi.traffic.table import loaded_fractions, read_frame, read_table, write_frame, write_table
 
 __all__ = [
+    "EXTREME_FIGURES",
     "FIGURES",
     "TABLES",
     "TIMING_FIELDS",
@@ -405,6 +406,31 @@ def bridge_events_stage(
     return written
 
 
+def sample_bridge_section(bridge: dict, modal_path) -> dict:
+    """The scenario ``bridge`` section of a study sample: the bridge's modal file, with the
+    entry's modes, damping and lanes (a spine's or grillage's lane offsets go with every
+    sample; the modal file has the deck)."""
+    section = {"modal_file": str(Path(modal_path).resolve())}
+    for key in ("modes", "damping_ratio", "lanes"):
+        if key in bridge:
+            section[key] = bridge[key]
+    return section
+
+
+def sample_output_section(bridge: dict) -> dict:
+    """The scenario ``output`` section of a study sample on ``bridge``: its stations, and
+    for a grillage every girder by default, so that the tables are per girder."""
+    section: dict[str, Any] = {"vehicle_response": False}
+    if bridge.get("stations"):
+        section["stations"] = list(bridge["stations"])
+    if "grillage" in bridge:
+        girder = bridge.get("girder", "all")
+        section["girder"] = [int(girder)] if isinstance(girder, int) else girder
+    elif "girder" in bridge:
+        section["girder"] = bridge["girder"]
+    return section
+
+
 def design_stage(
     config: dict, events: dict, summaries: dict, modal: dict, output, roughness: dict | None = None
 ) -> Path:
@@ -453,11 +479,8 @@ def design_stage(
             if missing:
                 raise ScenarioError("road_classes", f"{surfaces} has no realizations of class(es) {missing}")
         event_offset = 0
-        bridge_section = {"modal_file": str(Path(modal[name]).resolve())}
-        # a spine's or grillage's lane offsets go with every sample (the modal file has the deck)
-        for key in ("modes", "damping_ratio", "lanes"):
-            if key in bridge:
-                bridge_section[key] = bridge[key]
+        bridge_section = sample_bridge_section(bridge, modal[name])
+        output_section = sample_output_section(bridge)
         first_of_bridge = len(scenarios)
         for t, traffic in enumerate(config["traffic"]):
             tname = traffic["name"]
@@ -467,16 +490,6 @@ def design_stage(
             summary = read_frame(summaries[(name, tname)]).set_index("event_id")
             ids = sorted(vehicles["event_id"].unique())[:per]
             chosen = vehicles[vehicles["event_id"].isin(ids)]
-            output_section: dict[str, Any] = {"vehicle_response": False}
-            if bridge.get("stations"):
-                output_section["stations"] = list(bridge["stations"])
-            if "grillage" in bridge:
-                # every sample of a grillage has a girder axis (all girders by default), so
-                # that the tables are per girder and name the girder
-                girder = bridge.get("girder", "all")
-                output_section["girder"] = [int(girder)] if isinstance(girder, int) else girder
-            elif "girder" in bridge:
-                output_section["girder"] = bridge["girder"]
             # samples of one event on every road class side by side: a chunk then solves the
             # event's set-up and static response once for all its classes (study.lean)
             per_class = {
@@ -612,6 +625,9 @@ def study_tables(config: dict) -> list[str]:
     grillage = any("grillage" in b for b in config.get("bridges", []))
     return list(TABLES) + ([GIRDER_TABLE] if grillage else [])
 
+
+#: The figures of the lifetime stages, per bridge (:mod:`bridgevbi.study.lifetime`).
+EXTREME_FIGURES = ("return_levels", "gev_qq", "mean_residual_life", "dynamic_vs_static")
 
 FIGURES = (
     "daf_by_road_class",

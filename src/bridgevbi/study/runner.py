@@ -159,7 +159,7 @@ class SampleError(RuntimeError):
 
 
 def solve_chunk(
-    first: int, scenarios: list, seeds: list, metadata: list, keep: list
+    first: int, scenarios: list, seeds: list, metadata: list, keep: list, fatigue: dict | None = None
 ) -> tuple[xr.Dataset, dict, dict]:
     """Simulate and summarise one chunk of consecutive samples (runs on a worker).
 
@@ -175,6 +175,12 @@ def solve_chunk(
         Per sample: the scenario, its :class:`numpy.random.SeedSequence`, its metadata dict.
     keep : list of int
         Study indices (within the chunk) whose time histories are returned.
+    fatigue : dict, optional
+        ``{"curve": {detail_category, gamma_mf, gamma_ff}, "stress_per_moment": [...]}``,
+        the S–N curve (:class:`bridgevbi.extremes.fatigue.SNCurve`) and, per sample of the
+        chunk, the stress per bending moment [MPa per N m] at each station (1 / (W 10⁶)
+        for a section modulus W [m³]): adds each sample's Miner damage of its dynamic and
+        static moment histories, ``fatigue_damage`` and ``static_fatigue_damage``.
 
     Returns
     -------
@@ -216,6 +222,10 @@ def solve_chunk(
             sim_times[j] = time.perf_counter() - ts
             warned[j] = sorted({str(w.message) for w in caught if issubclass(w.category, InputWarning)})
             summaries[j] = lean.sample_summary(solved, metadata[j])
+            if fatigue is not None:
+                _add_fatigue(
+                    summaries[j][0], solved.responses, fatigue["curve"], fatigue["stress_per_moment"][j]
+                )
             if i in keep_set:
                 histories[i] = lean.sample_history(solved)
             del solved
@@ -257,8 +267,32 @@ def solve_chunk(
     return samples, histories, stats
 
 
+#: The variables a fatigue request adds to a sample (:func:`solve_chunk`).
+FATIGUE_VARIABLES = {
+    "fatigue_damage": (
+        "bending_moment",
+        "Miner damage of the dynamic bending-moment history (rainflow, EN 1993-1-9)",
+    ),
+    "static_fatigue_damage": (
+        "static_bending_moment",
+        "Miner damage of the static bending-moment history (rainflow, EN 1993-1-9)",
+    ),
+}
+
+
+def _add_fatigue(variables: dict, responses: dict, curve: dict, stress_per_moment) -> None:
+    """A sample's fatigue damage of its moment histories (time first, station last)."""
+    from bridgevbi.extremes.fatigue import SNCurve, damage_along
+
+    sn = SNCurve(**curve)
+    dims = variables["peak_bending_moment"][0]
+    for name, (response, long_name) in FATIGUE_VARIABLES.items():
+        damage = damage_along(responses[response], sn, np.asarray(stress_per_moment, float), axis=0)
+        variables[name] = (dims, damage, {"units": "1", "long_name": long_name})
+
+
 def solve_chunk_encoded(
-    chunk: Chunk, scenarios: list, seeds: list, metadata: list
+    chunk: Chunk, scenarios: list, seeds: list, metadata: list, fatigue: dict | None = None
 ) -> tuple[bytes, dict, dict, xr.Dataset]:
     """:func:`solve_chunk` for the chunk ``chunk`` of the manifest, with its results
     already encoded as NetCDF files (runs on a worker).
@@ -278,7 +312,9 @@ def solve_chunk_encoded(
         The chunk's samples as stored in ``chunk_file`` (strings as unicode), so that
         the collecting process need not decode the file.
     """
-    samples, histories, stats = solve_chunk(chunk.first, scenarios, seeds, metadata, list(chunk.keep))
+    samples, histories, stats = solve_chunk(
+        chunk.first, scenarios, seeds, metadata, list(chunk.keep), fatigue
+    )
     te = time.perf_counter()
     samples.attrs = chunk.file_attrs()
     chunk_file = netcdf_bytes(samples)
@@ -331,6 +367,7 @@ def run_samples(
     seed=0,
     input_files: list | None = None,
     base_dir=None,
+    fatigue: dict | None = None,
 ) -> xr.Dataset:
     """Simulate every scenario and return one summary sample per event.
 
@@ -374,6 +411,11 @@ def run_samples(
         Folder that relative modal, roughness and input file paths refer to; default the
         current directory.  The fingerprints hold the paths as given, so a folder that
         moves with its relative paths keeps its chunks.
+    fatigue : dict, optional
+        ``{"curve": {detail_category, gamma_mf, gamma_ff}, "stress_per_moment": [per
+        sample: per station, MPa per N m]}``: each sample also gets the Miner damage of
+        its dynamic and static moment histories (:func:`solve_chunk`).  It enters the
+        fingerprints.
 
     Returns
     -------
@@ -420,11 +462,23 @@ def run_samples(
     seeds = sample_seeds(seed, n)
     provenance = study_provenance(seed)
     common = common_fingerprint(LAYOUT, provenance["bridgevbi_version"], seeds, input_files, base_dir)
+    if fatigue is not None:
+        if len(fatigue["stress_per_moment"]) != n:
+            raise ValueError("fatigue.stress_per_moment: expected one entry per scenario")
+        # only with a request, so that the chunks of a study without fatigue keep their digests
+        common["fatigue_curve"] = dict(fatigue["curve"])
     chunks = []
     for k, a in enumerate(range(0, n, chunk_size)):
         b = min(a + chunk_size, n)
         kept = [i for i in keep if a <= i < b]
-        digest = fingerprint(common, scenarios[a:b], metadata[a:b], kept, a, b)
+        if fatigue is not None:
+            kept_meta = [
+                {**m, "_stress_per_moment": list(map(float, fatigue["stress_per_moment"][i]))}
+                for i, m in zip(range(a, b), metadata[a:b])
+            ]
+        else:
+            kept_meta = metadata[a:b]
+        digest = fingerprint(common, scenarios[a:b], kept_meta, kept, a, b)
         chunks.append(Chunk(k, a, b, tuple(kept), digest))
     manifest = Manifest(provenance, n, chunk_size, keep, carry_checksums(out, chunks))
     manifest.write(out)
@@ -462,7 +516,15 @@ def run_samples(
         progress.done(chunk.n_samples)
 
     def args(c: Chunk):
-        return c, solved[c.first : c.stop], seeds[c.first : c.stop], metadata[c.first : c.stop]
+        part = (
+            None
+            if fatigue is None
+            else {
+                "curve": fatigue["curve"],
+                "stress_per_moment": fatigue["stress_per_moment"][c.first : c.stop],
+            }
+        )
+        return c, solved[c.first : c.stop], seeds[c.first : c.stop], metadata[c.first : c.stop], part
 
     cluster_s = stop_s = warmup_s = 0.0
     setup_s = time.perf_counter() - t_start  # request checks, fingerprints, manifest, reuse

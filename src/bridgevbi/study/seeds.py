@@ -14,6 +14,9 @@ solve      ``(1, i)``        the roughness of sample ``i`` generated in the solv
                              (:func:`sample_seeds`; a study without the roughness stage)
 roughness  ``(2, b, c, r)``  realization ``r`` of ISO 8608 class rank ``c`` (A = 0 ... H = 7) on
                              bridge number ``b`` (:func:`roughness_seed`)
+lifetime   ``(3, b)``        the traffic of block ``b`` of the lifetime record
+                             (:func:`lifetime_block_seed`, an integer) and ``(3, b, 1)`` its
+                             fatigue draws (:func:`lifetime_draw_rng`)
 ========== ================= ====================================================================
 
 The spawn keys are those of ``SeedSequence(study_seed).spawn(...)`` (the children of a
@@ -75,8 +78,28 @@ ROUGHNESS = SeedStream(
     "realization r of the ISO 8608 class of rank c on bridge b (spawn key (2, b, c, r)), the roughness stage",
 )
 
+#: Block ``b`` of a lifetime record: ``(3, b)``.
+LIFETIME = SeedStream(
+    "lifetime",
+    (3,),
+    "the traffic of block b of the lifetime record (spawn key (3, b), as one integer seed) "
+    "and its fatigue draws (spawn key (3, b, 1))",
+)
+
 #: All streams, by name.
-STREAMS = {s.name: s for s in (TRAFFIC, SOLVE, ROUGHNESS)}
+STREAMS = {s.name: s for s in (TRAFFIC, SOLVE, ROUGHNESS, LIFETIME)}
+
+
+def lifetime_block_seed(study_seed: int, block: int) -> int:
+    """Integer seed of the sampler of block ``block`` of the lifetime record: the same
+    traffic crosses every bridge of the study, and a block's traffic does not depend on
+    how many blocks the record has."""
+    return int(LIFETIME.child(study_seed, block).generate_state(1, dtype=np.uint32)[0])
+
+
+def lifetime_draw_rng(study_seed: int, block: int) -> np.random.Generator:
+    """The generator of block ``block``'s fatigue draws (spawn key (3, b, 1))."""
+    return np.random.default_rng(LIFETIME.child(study_seed, block, 1))
 
 
 def traffic_seed(study_seed: int, index: int, n_streams: int) -> int:
