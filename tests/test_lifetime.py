@@ -249,3 +249,52 @@ def test_bad_lifetime_keys_name_the_key(changes, key):
     with pytest.raises(ScenarioError) as err:
         check_lifetime(lifetime_config(**changes))
     assert err.value.key == key
+
+
+def test_a_wim_record_is_blocked_by_its_days(tmp_path):
+    """A WIM lifetime.traffic entry: the blocks are the record's whole block_days from its
+    first vehicle (the rest left out), each block the vehicles entering in it, its maxima
+    those of static_block on exactly those rows; a record of fewer than 10 blocks is
+    refused naming lifetime.block_days."""
+    import xarray as xr
+
+    from bridgevbi.study.lifetime import lifetime_static_stage
+    from bridgevbi.study.pipeline import modal_stage
+    from bridgevbi.traffic.table import write_table
+
+    bridge = {"name": "b", "spans": [20.0], "flexural_rigidity": 2e10, "mass_per_length": 1.2e4, "modes": 4}
+    modal = modal_stage(bridge, tmp_path / "b.nc")
+    record = sample_traffic({**SAMPLER, "duration": 3700.0}, seed=9)  # stands for a measured day's hour
+    record["entry_time_s"] += 500.0  # measured records need not start at 0
+    path = write_table(record, tmp_path / "site.parquet")
+    cfg = lifetime_config(
+        bridges=[bridge],
+        traffic=[{"name": "site", "wim": "site.csv"}],
+        lifetime={"traffic": "site", "duration_days": 1.0, "block_days": 360.0 / 86400.0, "time_step": 0.02},
+    )
+    out = lifetime_static_stage(
+        cfg, "b", modal, tmp_path / "s.nc", tmp_path / "e.parquet", tmp_path / "e.csv", traffic_path=path
+    )
+    ds = xr.load_dataset(out)
+    assert ds.sizes["block"] == 10  # 3700 s of record: ten whole blocks of 360 s
+    beam = beam_modal_model([20.0], 2e10, 1.2e4, n_modes=4, stations=[10.0]).with_lanes(2)
+    tables = {r: InfluenceTables.from_bridge(beam, r, [10.0], 2) for r in lt.RESPONSES}
+    t = record["entry_time_s"].to_numpy()
+    start = t.min()
+    for b in (0, 7):
+        rows = record[(t >= start + 360.0 * b) & (t < start + 360.0 * (b + 1))].reset_index(drop=True)
+        want = lt.static_block(rows, 20.0, tables, 0.02, lead_in_length=30.0, critical_per_block=3, top=10)
+        np.testing.assert_allclose(ds["block_maximum"].values[b], want.maxima, rtol=1e-9)
+        assert ds["n_vehicles"].values[b] == len(rows)
+    short = {**cfg, "lifetime": {**cfg["lifetime"], "block_days": 600.0 / 86400.0}}
+    with pytest.raises(ScenarioError) as err:
+        lifetime_static_stage(
+            short,
+            "b",
+            modal,
+            tmp_path / "x.nc",
+            tmp_path / "x.parquet",
+            tmp_path / "x.csv",
+            traffic_path=path,
+        )
+    assert err.value.key == "lifetime.block_days" and "6 whole blocks" in err.value.message

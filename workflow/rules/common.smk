@@ -6,7 +6,7 @@ from pathlib import Path
 from snakemake.utils import validate
 
 from bridgevbi.errors import ScenarioError
-from bridgevbi.study.config import check_study_config, load_study_schema
+from bridgevbi.study.config import check_study_config, lifetime_settings, load_study_schema
 from bridgevbi.study.pipeline import EXTREME_FIGURES, FIGURES, study_tables
 
 #: The figures drawn from samples.nc alone (rule figures); the others need the design and

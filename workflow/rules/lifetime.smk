@@ -4,6 +4,7 @@
 # fatigue statistics (bridgevbi.study.lifetime).
 #
 #   lifetime_static (per bridge) -> lifetime_dynamic (per bridge, dask) -> extremes -> extremes_figures
+LIFETIME_SETTINGS = lifetime_settings(config) if LIFETIME else {}
 LIFETIME_CONFIG = canonical({k: config.get(k) for k in ("seed", "bridges", "traffic", "road_classes",
                                                          "lead_in_length", "lifetime", "fatigue")})
 
@@ -11,6 +12,8 @@ LIFETIME_CONFIG = canonical({k: config.get(k) for k in ("seed", "bridges", "traf
 rule lifetime_static:
     input:
         modal=f"{RESULTS}/modal/{{bridge}}.nc",
+        # a WIM record is the traffic stage's table; a sampled one is drawn block by block
+        traffic=[f"{RESULTS}/traffic/{LIFETIME_SETTINGS['traffic']}.parquet"] if LIFETIME_SETTINGS.get("wim") else [],
     output:
         static=f"{RESULTS}/extremes/{{bridge}}/static.nc",
         events=f"{RESULTS}/extremes/{{bridge}}/events.parquet",

@@ -211,9 +211,10 @@ properties:
         type: [string, "null"]
         default: null
         description: >-
-          Name of the traffic entry whose sampler draws the record (its n_vehicles are replaced
-          by the block's duration, so its gaps and speeds set the daily flow); null: the first
-          entry with a sampler.
+          Name of the traffic entry whose record is taken: a sampler draws it block by block
+          (its n_vehicles are replaced by the block's duration, so its gaps and speeds set the
+          daily flow); a WIM entry's file is the record, its blocks the whole block_days from
+          its first vehicle, within duration_days. null: the first entry with a sampler.
       duration_days:
         type: number
         exclusiveMinimum: 0

@@ -19,4 +19,5 @@ if __name__ == "__main__":
             snakemake.output.events,
             snakemake.output.summary,
             n_workers=snakemake.threads,
+            traffic_path=snakemake.input.traffic[0] if snakemake.input.traffic else None,
         )

@@ -129,31 +129,36 @@ FATIGUE_DEFAULTS: dict[str, Any] = {"detail_category": 71.0, "gamma_mf": 1.0, "g
 
 
 def lifetime_settings(config: dict) -> dict:
-    """The study's ``lifetime`` keys with their defaults, the sampled ``traffic`` entry
-    they use (default: the first entry with a sampler) and the road classes (default the
-    study's); refuses what the stages cannot run, naming the key."""
+    """The study's ``lifetime`` keys with their defaults, the ``traffic`` entry whose
+    record they take (default: the first entry with a sampler; a WIM entry when named),
+    whether it is a WIM record (``wim``) and the road classes (default the study's);
+    refuses what the stages cannot run, naming the key.  A WIM record's length is checked
+    by the static stage, which reads it."""
     given = config.get("lifetime")
     if not isinstance(given, dict):
         raise ScenarioError("lifetime", "expected a mapping of the lifetime keys")
     out = {**LIFETIME_DEFAULTS, **{k: v for k, v in given.items() if v is not None}}
-    sampled = [t for t in config["traffic"] if t.get("sampler") is not None and not t.get("wim")]
+    usable = [t for t in config["traffic"] if t.get("sampler") is not None or t.get("wim")]
     name = out.get("traffic")
     if name is None:
+        sampled = [t for t in usable if not t.get("wim")]
         if not sampled:
             raise ScenarioError(
-                "lifetime.traffic", "the study has no sampled traffic entry to draw a record from"
+                "lifetime.traffic",
+                "the study has no sampled traffic entry to draw a record from; name a WIM entry",
             )
         entry = sampled[0]
     else:
-        matches = [t for t in sampled if t["name"] == name]
+        matches = [t for t in usable if t["name"] == name]
         if not matches:
             raise ScenarioError(
                 "lifetime.traffic",
-                f"expected the name of a sampled traffic entry {[t['name'] for t in sampled]}",
+                f"expected the name of a sampled or WIM traffic entry {[t['name'] for t in usable]}",
             )
         entry = matches[0]
     out["traffic"] = entry["name"]
-    out["sampler"] = dict(entry["sampler"])
+    out["wim"] = bool(entry.get("wim"))
+    out["sampler"] = dict(entry.get("sampler") or {})
     out["road_classes"] = list(out.get("road_classes") or config["road_classes"])
     missing = [c for c in out["road_classes"] if c not in config["road_classes"]]
     if missing:
@@ -164,7 +169,7 @@ def lifetime_settings(config: dict) -> dict:
     if out["block_days"] > out["duration_days"]:
         raise ScenarioError("lifetime.block_days", "expected at most duration_days")
     n_blocks = n_lifetime_blocks(out)
-    if n_blocks < 10:
+    if n_blocks < 10 and not out["wim"]:
         raise ScenarioError(
             "lifetime.duration_days",
             f"{n_blocks} blocks of {out['block_days']:g} days; the GEV fit needs at least 10",

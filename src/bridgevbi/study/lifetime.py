@@ -58,7 +58,7 @@ from bridgevbi.study.seeds import LIFETIME, SeedStream, lifetime_block_seed, lif
 from bridgevbi.study.tables import write_table
 from bridgevbi.traffic.events import events_to_scenarios
 from bridgevbi.traffic.sampler import sample_traffic
-from bridgevbi.traffic.table import read_frame, write_frame
+from bridgevbi.traffic.table import read_frame, read_table, write_frame
 
 DAY = 86400.0
 
@@ -76,8 +76,9 @@ def block_sampler(sampler: dict, block_seconds: float) -> dict:
     return cfg
 
 
-def _lifetime_bridge(config: dict, bridge: dict, modal_path):
-    """The modal model with a lane per study lane, its stations and the deck length."""
+def _lifetime_bridge(config: dict, bridge: dict, modal_path, record=None):
+    """The modal model with a lane per study lane (and per lane of a WIM ``record``), its
+    stations and the number of lanes."""
 
     model = load_modal_file(str(Path(modal_path).resolve()), key=f"bridges[{bridge['name']}]")
     if model.is_spatial:
@@ -86,30 +87,66 @@ def _lifetime_bridge(config: dict, bridge: dict, modal_path):
         spans = [float(s) for s in str(ds.attrs.get("spans_m", "")).split(",") if s]
     stations = np.asarray(bridge.get("stations") or default_stations(model, spans or None), float)
     n_lanes = study_lanes(config)
+    if record is not None and len(record):
+        n_lanes = max(n_lanes, int(record["lane"].max()) + 1)
     if model.n_lanes < n_lanes:
         model = model.with_lanes(n_lanes)
     return model, stations, n_lanes
 
 
-def _block_pass(config: dict, bridge_name: str, modal_path, blocks: list[int]) -> list:
+def _block_traffic(settings: dict, study_seed: int, block: int, record, start: float):
+    """Block ``block``'s traffic: drawn by the sampler from its own seed, or the WIM
+    record's vehicles entering in [start + b T, start + (b + 1) T) (its own times: the
+    events and the static sweep do not depend on where the block starts)."""
+    seconds = float(settings["block_days"]) * DAY
+    if record is not None:
+        t = record["entry_time_s"].to_numpy(float)
+        rows = (t >= start + block * seconds) & (t < start + (block + 1) * seconds)
+        part = record[rows].reset_index(drop=True)
+        part.attrs = dict(record.attrs)
+        return part
+    try:
+        return sample_traffic(
+            block_sampler(settings["sampler"], seconds), seed=lifetime_block_seed(study_seed, block)
+        )
+    except ScenarioError as exc:
+        raise ScenarioError(f"traffic[{settings['traffic']}].sampler.{exc.key}", exc.message) from None
+
+
+def wim_blocks(settings: dict, record) -> tuple[int, float]:
+    """Whole blocks of a WIM record within ``duration_days`` of its first vehicle, and
+    that first entry time [s]; refuses a record of fewer than 10 blocks."""
+    seconds = float(settings["block_days"]) * DAY
+    t = record["entry_time_s"].to_numpy(float)
+    start = float(t.min()) if t.size else 0.0
+    span = min(float(t.max()) - start if t.size else 0.0, float(settings["duration_days"]) * DAY)
+    n = int(np.floor(span / seconds + 1e-9))
+    if n < 10:
+        raise ScenarioError(
+            "lifetime.block_days",
+            f"the WIM record {settings['traffic']!r} spans {span / DAY:.3g} days: {n} whole blocks of "
+            f"{settings['block_days']:g} days, and the GEV fit needs at least 10 (shorter blocks?)",
+        )
+    return n, start
+
+
+def _block_pass(config: dict, bridge_name: str, modal_path, blocks: list[int], record_path=None) -> list:
     """The static pass of ``blocks`` of the record (a worker's share; each block is
     seeded by its own number, so the result does not depend on how blocks are shared)."""
 
     settings = lifetime_settings(config)
     _, bridge = lifetime_bridge_entry(config, bridge_name)
-    model, stations, n_lanes = _lifetime_bridge(config, bridge, modal_path)
+    record = read_table(record_path) if record_path is not None else None
+    model, stations, n_lanes = _lifetime_bridge(config, bridge, modal_path, record)
     fatigue = fatigue_settings(config, bridge, stations)
     curve = SNCurve(**fatigue["curve"]) if fatigue else None
     scale = np.asarray(fatigue["stress_per_moment"]) if fatigue else None
     tables = {r: InfluenceTables.from_bridge(model, r, stations, n_lanes) for r in lt.RESPONSES}
     seconds = float(settings["block_days"]) * DAY
-    sampler = block_sampler(settings["sampler"], seconds)
+    start = wim_blocks(settings, record)[1] if record is not None else 0.0
     out = []
     for b in blocks:
-        try:
-            table = sample_traffic(sampler, seed=lifetime_block_seed(config["seed"], b))
-        except ScenarioError as exc:
-            raise ScenarioError(f"traffic[{settings['traffic']}].sampler.{exc.key}", exc.message) from None
+        table = _block_traffic(settings, config["seed"], b, record, start)
         out.append(
             lt.static_block(
                 table,
@@ -129,24 +166,32 @@ def _block_pass(config: dict, bridge_name: str, modal_path, blocks: list[int]) -
     return out
 
 
-def _all_blocks(config: dict, bridge_name: str, modal_path, n_blocks: int, n_workers: int):
+def _all_blocks(config: dict, bridge_name: str, modal_path, n_blocks: int, n_workers: int, record_path=None):
     """Every block's static pass, in block order: in this process, or shared among
     ``n_workers`` processes in contiguous runs (forkserver: the parent holds no state a
     fork should copy)."""
     if n_workers <= 1 or n_blocks < 2 * n_workers:
-        yield from _block_pass(config, bridge_name, modal_path, list(range(n_blocks)))
+        yield from _block_pass(config, bridge_name, modal_path, list(range(n_blocks)), record_path)
         return
 
     # runs of about 10 blocks: a worker's results reach the parent as they are done
     runs = [list(r) for r in np.array_split(np.arange(n_blocks), max(n_workers, n_blocks // 10))]
     context = multiprocessing.get_context("forkserver")
     with ProcessPoolExecutor(max_workers=n_workers, mp_context=context) as pool:
-        for part in pool.map(_block_pass, *zip(*[(config, bridge_name, str(modal_path), r) for r in runs])):
+        jobs = [(config, bridge_name, str(modal_path), r, record_path) for r in runs]
+        for part in pool.map(_block_pass, *zip(*jobs)):
             yield from part
 
 
 def lifetime_static_stage(
-    config: dict, bridge_name: str, modal_path, output, events_output, summary_output, n_workers: int = 1
+    config: dict,
+    bridge_name: str,
+    modal_path,
+    output,
+    events_output,
+    summary_output,
+    n_workers: int = 1,
+    traffic_path=None,
 ) -> Path:
     """The static pass of the lifetime record on one bridge (module docstring), on
     ``n_workers`` processes.
@@ -154,14 +199,21 @@ def lifetime_static_stage(
     Writes ``output`` (NetCDF: block maxima, kept event peaks, static damage per block),
     ``events_output`` (Parquet: the vehicles of the critical and fatigue events, their
     ``event_id`` numbered over the record, with ``block``) and ``summary_output`` (CSV:
-    one row per kept event, its block, whether it is critical and its fatigue draws)."""
+    one row per kept event, its block, whether it is critical and its fatigue draws).
+    ``traffic_path``: the traffic stage's table of a WIM ``lifetime.traffic`` entry, whose
+    days are the blocks."""
 
     settings = lifetime_settings(config)
     _, bridge = lifetime_bridge_entry(config, bridge_name)
     model, stations, _ = _lifetime_bridge(config, bridge, modal_path)
     fatigue = fatigue_settings(config, bridge, stations)
     responses = list(lt.RESPONSES)
-    n_blocks = n_lifetime_blocks(settings)
+    if settings["wim"]:
+        if traffic_path is None:
+            raise ScenarioError("lifetime.traffic", "a WIM record needs the traffic stage's table")
+        n_blocks = wim_blocks(settings, read_table(traffic_path))[0]
+    else:
+        n_blocks, traffic_path = n_lifetime_blocks(settings), None
     seconds = float(settings["block_days"]) * DAY
     top = int(settings["top_events_per_block"])
     n_st = stations.size
@@ -173,7 +225,9 @@ def lifetime_static_stage(
     n_events = np.zeros(n_blocks, np.int64)
     kept_vehicles, kept_events = [], []
     offset = 0
-    for b, res in enumerate(_all_blocks(config, bridge_name, modal_path, n_blocks, int(n_workers))):
+    for b, res in enumerate(
+        _all_blocks(config, bridge_name, modal_path, n_blocks, int(n_workers), traffic_path)
+    ):
         maxima[b], maxima_event[b] = res.maxima, res.maxima_event + offset
         top_peaks[b] = np.moveaxis(res.top_peaks, 0, 1)
         damage[b] = res.static_damage
@@ -198,8 +252,8 @@ def lifetime_static_stage(
         )
         vehicles = res.vehicles.copy()
         vehicles["event_id"] = vehicles["event_id"] + offset
-        # numbered over the record, as the events are
-        vehicles["vehicle_id"] = vehicles["vehicle_id"] + int(n_vehicles[:b].sum())
+        if not settings["wim"]:  # a sampled block numbers its vehicles from 0; a WIM record over the record
+            vehicles["vehicle_id"] = vehicles["vehicle_id"] + int(n_vehicles[:b].sum())
         vehicles["block"] = b
         kept_vehicles.append(vehicles)
         kept_events.append(events)
@@ -268,7 +322,12 @@ def lifetime_static_stage(
             "time_step_s": float(settings["time_step"]),
             "traffic": settings["traffic"],
             "vehicles_per_day": float(n_vehicles.sum() / (n_blocks * settings["block_days"])),
-            "seed_rule": "block b's traffic: sample_traffic(seed=the first 32-bit word of "
+            "seed_rule": (
+                f"block b: the WIM record's vehicles entering in its b-th {seconds:g} s; "
+                if settings["wim"]
+                else ""
+            )
+            + "block b's traffic (a sampled record): sample_traffic(seed=the first 32-bit word of "
             f"SeedSequence(study_seed, spawn_key={LIFETIME.spawn_key} + (b,))); its fatigue draws: "
             "default_rng(SeedSequence(study_seed, spawn_key=(3, b, 1)))",
             "units": json.dumps(unit),
