@@ -224,6 +224,14 @@ def lifetime_config(**changes):
         ({"lifetime": {"traffic": "nope"}}, "lifetime.traffic"),
         ({"lifetime": {"road_classes": ["C"]}}, "lifetime.road_classes"),
         ({"lifetime": {"duration_days": 2.0, "block_days": 3.0}}, "lifetime.block_days"),
+        (
+            {"lifetime": {"duration_days": 2.0, "block_days": 0.1, "return_periods_years": [100, 0.0002]}},
+            "lifetime.return_periods_years[1]",
+        ),
+        (
+            {"lifetime": {"duration_days": 2.0, "block_days": 0.1, "fatigue_events_per_block": 0}},
+            "lifetime.fatigue_events_per_block",
+        ),
         ({"fatigue": {"section_modulus": {"other": 0.05}}}, "fatigue.section_modulus"),
         ({"fatigue": {"section_modulus": {"b": [0.05, 0.06]}}}, "fatigue.section_modulus.b"),
         (
@@ -298,3 +306,33 @@ def test_a_wim_record_is_blocked_by_its_days(tmp_path):
             traffic_path=path,
         )
     assert err.value.key == "lifetime.block_days" and "6 whole blocks" in err.value.message
+
+
+def test_hansen_hurwitz_covers_the_record_ratio_with_a_proxy_and_a_cut_off():
+    """The study's regime: draw probabilities per block from the cubed peak (not the
+    damage), an S–N cut-off that gives light events no static damage but some dynamic
+    damage, two draws per block.  Over 40 records the 95 % block-bootstrap interval holds
+    the record's true Σ D_dyn / Σ D_stat in at least 34 (binomial 5 % point for 0.95 is 35)."""
+    curve = SNCurve(71.0)
+    hits = 0
+    for rep in range(40):
+        rng = np.random.default_rng(100 + rep)
+        n_blocks, n_events = 60, 400
+        peaks = rng.lognormal(np.log(20.0), 0.35, (n_blocks, n_events))  # stress range [MPa]
+        daf = 1.0 + rng.gamma(2.0, 0.04, (n_blocks, n_events))
+        d_stat = 1.0 / curve.cycles_to_failure(peaks)
+        d_dyn = 1.0 / curve.cycles_to_failure(peaks * daf) + 1.0 / curve.cycles_to_failure(0.3 * peaks * daf)
+        truth = d_dyn.sum() / d_stat.sum()
+        dyn, sta, prob, groups = [], [], [], []
+        for b in range(n_blocks):
+            p = lt.fatigue_proxy(peaks[b][:, None])
+            drawn = rng.choice(n_events, 2, p=p)
+            dyn.extend(d_dyn[b, drawn])
+            sta.extend(d_stat[b, drawn])
+            prob.extend(p[drawn])
+            groups.extend([b, b])
+        _, lo, hi = lt.hansen_hurwitz_ratio(
+            np.array(dyn), np.array(sta), np.array(prob), np.array(groups), 0.95, 200, rng
+        )
+        hits += lo <= truth <= hi
+    assert hits >= 34, hits

@@ -93,10 +93,10 @@ def test_seed_streams_are_those_of_the_study_seed():
             np.testing.assert_array_equal(got.generate_state(4), want.generate_state(4))
         want = np.random.SeedSequence(study_seed, spawn_key=(2, 1, 2, 5)).generate_state(4)
         np.testing.assert_array_equal(seeds.roughness_seed(study_seed, 1, "C", 5).generate_state(4), want)
-    assert [s.spawn_key for s in seeds.STREAMS.values()] == [(0,), (1,), (2,), (3,)]
-    # lifetime block b: the first word of spawn key (3, b), whatever the record's length
-    want = int(np.random.SeedSequence(11, spawn_key=(3, 7)).generate_state(1, dtype=np.uint32)[0])
-    assert seeds.lifetime_block_seed(11, 7) == want
+    assert [s.spawn_key for s in seeds.STREAMS.values()] == [(0,), (1,), (2,), (3,), (4,), (5,)]
+    # lifetime block b: four words of spawn key (3, b), whatever the record's length
+    words = np.random.SeedSequence(11, spawn_key=(3, 7)).generate_state(4, dtype=np.uint32)
+    assert seeds.lifetime_block_seed(11, 7) == sum(int(w) << (32 * i) for i, w in enumerate(words))
     assert all(s.doc for s in seeds.STREAMS.values())
 
 

@@ -47,7 +47,7 @@ def test_lifetime_outputs(study):
     # every critical event solved once per road class, with its fatigue damage
     assert set(dynamic.road_class.values) == {"B"}
     assert (dynamic.critical.values == 1).sum() >= 20
-    assert np.all(dynamic.static_fatigue_damage.values >= 0)
+    assert (dynamic.static_fatigue_damage.values > 0).any() and (dynamic.fatigue_damage.values > 0).any()
     # the engine's static peak of each block-maximum event (solved: it is critical) equals
     # the static pass's block maximum within 5 %: both sample a moment cusp on a grid
     # (0.02 s here, 0.01 s in the engine), missing up to v dt / 2 of travel of the peak
@@ -57,8 +57,12 @@ def test_lifetime_outputs(study):
     engine = np.array([peaks[int(e)] for e in events])
     np.testing.assert_allclose(engine, np.abs(moment), rtol=0.05)
     assert np.all(moment > 0)  # midspan: sagging
-    # dynamic block maxima are the critical events' largest
-    assert np.all(stats.block_maximum.sel(case="dynamic B", response="bending_moment").values[:, 0] > 0)
+    # each block's dynamic maximum is at least the dynamic peak of its static-maximum event,
+    # which is solved: above 0.9 of the static maximum (the DAF of a solved event seldom
+    # falls below 0.95 on these roads)
+    dyn = stats.block_maximum.sel(case="dynamic B", response="bending_moment").values[:, 0]
+    stat = stats.block_maximum.sel(case="static", response="bending_moment").values[:, 0]
+    assert np.all(dyn >= 0.9 * stat)
     ext = pd.read_csv(study / "tables" / "extremes.csv")
     assert set(ext.case) == {"static", "dynamic B"} and set(ext.return_period_years) == {75, 100, 1000}
     assert len(ext) == 2 * 2 * 3  # responses x cases x periods at one station

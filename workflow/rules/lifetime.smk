@@ -1,6 +1,6 @@
 # The lifetime stages (issue 12; only with the `lifetime` key): a long traffic record through
 # each bridge's influence lines block by block, its critical and fatigue events solved with
-# the coupled engine over the bridge's roughness realizations, and the extreme-value and
+# the coupled engine (each on a road surface of its own), and the extreme-value and
 # fatigue statistics (bridgevbi.study.lifetime).
 #
 #   lifetime_static (per bridge) -> lifetime_dynamic (per bridge, dask) -> extremes -> extremes_figures
@@ -38,14 +38,14 @@ rule lifetime_dynamic:
         events=f"{RESULTS}/extremes/{{bridge}}/events.parquet",
         summary=f"{RESULTS}/extremes/{{bridge}}/events_summary.csv",
         modal=f"{RESULTS}/modal/{{bridge}}.nc",
-        roughness=f"{RESULTS}/roughness/{{bridge}}.nc",
     output:
         f"{RESULTS}/extremes/{{bridge}}/dynamic.nc",
     params:
         # not an output: Snakemake would delete it on failure and resume would be lost
         chunk_dir=lambda wc: f"{RESULTS}/extremes/{wc.bridge}/chunks",
         config=canonical({k: config.get(k) for k in ("seed", "bridges", "traffic", "road_classes", "lead_in_length",
-                                                      "lifetime", "fatigue", "solver", "chunk_size")}),
+                                                      "lifetime", "fatigue", "solver", "chunk_size",
+                                                      "track_spacing", "coherence")}),
         scheduler_address=config["scheduler_address"],
     threads: workflow.cores
     conda:

@@ -18,7 +18,6 @@ if __name__ == "__main__":
             snakemake.input.events,
             snakemake.input.summary,
             snakemake.input.modal,
-            snakemake.input.roughness,
             snakemake.output[0],
             snakemake.params.chunk_dir,
             n_workers=snakemake.threads,

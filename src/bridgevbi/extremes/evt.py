@@ -270,8 +270,9 @@ def _profile_interval(
     estimate puts the start outside the law's support (its data beyond the lower end of a
     ξ > 0 law) and the search stops there, not at the χ² crossing.  The crossing is then
     bracketed and found by Brent's method, each z starting from the inner end's optimum, and
-    checked to lie on the level (or, where the profile falls too steeply for that, to
-    cross it within 10⁻⁶ of the yardstick).  A side with no
+    checked to lie on the level (a profile too steep there for that, as where a ξ < 0
+    law's end point meets the largest value, raises: the caller leaves it open).  A side
+    with no
     crossing within :data:`_UNBOUNDED` scales of the estimate is unbounded (NaN): so far out
     the profile is flat to round-off and a bound there says only that the data do not
     bound that side (a short record of heavy-tailed maxima).
@@ -279,16 +280,19 @@ def _profile_interval(
     Raises
     ------
     RuntimeError
-        The profile at the bracketed root is not at the χ² level (the search failed).
+        The profile at the bracketed root is not at the χ² level, or the march stalled
+        where the profile is not finite (the search failed).
     """
     limit = 0.5 * float(scipy.stats.chi2.ppf(confidence, 1))
     bounds = []
     for side in (-1.0, 1.0):
         step, inner, inner_start, found = 0.1 * spread, estimate, np.asarray(start, float), np.nan
+        unbounded = False
         for _ in range(60):  # steps growing by 1.4
             outer = inner + side * step
             if abs(outer - estimate) > _UNBOUNDED * spread:
-                break  # the data do not bound this side: NaN
+                unbounded = True  # the data do not bound this side: NaN
+                break
             value, optimum = profile(outer, inner_start)
             if not np.isfinite(value):
                 step *= 0.5  # too far for the start: a smaller step from the same point
@@ -305,18 +309,17 @@ def _profile_interval(
                 # of bisection to the same 1e-7 of the scale)
                 found = float(scipy.optimize.brentq(gap, inner, outer, xtol=1e-7 * spread))
                 check, _ = profile(found, lo_start)
-                # where the profile falls steeply (a ξ < 0 law's end point meeting the
-                # largest value) the level cannot be met to 1e-3 in log L: the bound is
-                # then checked as a crossing within 1e-6 of the yardstick instead
-                delta = 1e-6 * spread
-                steep = gap(found - side * delta) <= 1e-3 and gap(found + side * delta) > 0
-                if not (abs(log_likelihood - check - limit) <= 1e-3 or steep):
+                if not abs(log_likelihood - check - limit) <= 1e-3:
                     raise RuntimeError(
                         f"profile likelihood: the interval bound {found:.6g} is not at the "
                         f"chi-square level (gap {log_likelihood - check - limit:.3g})"
                     )
                 break
             inner, inner_start, step = outer, optimum, step * 1.4
+        if np.isnan(found) and not unbounded:
+            raise RuntimeError(
+                f"profile likelihood: the search stalled at {inner:.6g} (the profile is not finite beyond it)"
+            )
         bounds.append(float(found))
     return bounds[0], bounds[1]
 

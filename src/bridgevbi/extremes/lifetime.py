@@ -24,19 +24,21 @@ lines (:func:`bridgevbi.extremes.static.static_history`, eq. 1 there).  From tha
 
       DFF = Σ_draws D_dyn,i / p_i  /  Σ_draws D_stat,i / p_i                          (1)
 
-  which is unbiased for Σ D_dyn / Σ D_stat over all events as the draws grow, whatever
-  the proxy (a good proxy only narrows its interval).
+  which is consistent for Σ D_dyn / Σ D_stat over all events as the draws grow (a ratio
+  estimator: not unbiased for a finite number of draws), whatever the proxy (a good proxy
+  only narrows its interval).
 
 Extreme values (:func:`block_statistics`): GEV fits of the static and each road class's
-dynamic block maxima (:mod:`bridgevbi.extremes.evt`, magnitudes in the governing sense),
+dynamic block maxima (:mod:`bridgevbi.extremes.evt`, magnitudes: the largest in either sense),
 return levels with profile-likelihood intervals, the GPD of the static event peaks above
 the threshold, and the assessment dynamic ratio z_T,dyn / z_T,stat with a paired
 bootstrap over blocks (the same blocks resampled for both fits, so that their
 correlation, which the ratio's interval depends on, is kept).
 
-Units: forces [N], moments [N m], displacements [m], times [s]; magnitudes of the effect
-in the sense of its largest static value (``sense`` +1 sagging / upward, −1 hogging /
-downward).
+Units: forces [N], moments [N m], displacements [m], times [s].  A block maximum is the
+effect of largest magnitude in either sense; the study reports the sense of most static
+block maxima (``sense`` +1 sagging / upward, −1 hogging / downward) and how often the other
+one governs, since near a point of contraflexure a fit would mix the two.
 """
 
 from __future__ import annotations
@@ -162,8 +164,10 @@ def static_block(
     duration : float, optional
         The block's length [s] (default the traffic's span).
     """
-    vehicles, summary = cut_events(table, bridge_length, lead_in_length=lead_in_length, method="presence")
     responses = list(tables)
+    if len(table) == 0:
+        raise ValueError("the block has no vehicles")
+    vehicles, summary = cut_events(table, bridge_length, lead_in_length=lead_in_length, method="presence")
     start = summary["start_time_s"].to_numpy(float)
     end = start + summary["duration_s"].to_numpy(float)
     n_events = start.size

@@ -168,6 +168,19 @@ def lifetime_settings(config: dict) -> dict:
         )
     if out["block_days"] > out["duration_days"]:
         raise ScenarioError("lifetime.block_days", "expected at most duration_days")
+    shortest = float(out["block_days"]) / float(out["days_per_year"])
+    for j, t in enumerate(out["return_periods_years"]):
+        if not float(t) > shortest:
+            raise ScenarioError(
+                f"lifetime.return_periods_years[{j}]",
+                f"{t} years is not longer than a block ({shortest:.3g} years): a return level needs "
+                "a period of more than one block",
+            )
+    if int(out["fatigue_events_per_block"]) < 1 and config.get("fatigue"):
+        raise ScenarioError(
+            "lifetime.fatigue_events_per_block",
+            "at least 1 with fatigue: the dynamic fatigue factor needs draws",
+        )
     n_blocks = n_lifetime_blocks(out)
     if n_blocks < 10 and not out["wim"]:
         raise ScenarioError(

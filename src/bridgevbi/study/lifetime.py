@@ -12,8 +12,7 @@ lifetime_static (per bridge)  →  lifetime_dynamic (per bridge, dask)  →  ext
   (``results/<study>/extremes/<bridge>/static.nc`` and ``events.parquet``);
 * :func:`lifetime_dynamic_stage`: the kept events × ``lifetime.road_classes`` solved by
   :func:`bridgevbi.study.runner.run_samples` (resumable chunks, dask on the granted cores),
-  event k crossing realization k mod n of its class in the bridge's roughness file
-  (``dynamic.nc``);
+  each sample on a road surface of its own (``dynamic.nc``);
 * :func:`extremes_stage`: per bridge the statistics (``extremes/<bridge>.nc``) and the
   study tables ``extremes.{csv,md}`` and ``fatigue.{csv,md}``;
 * :func:`extremes_figures_stage`: return levels, QQ, mean residual life and the dynamic
@@ -21,7 +20,7 @@ lifetime_static (per bridge)  →  lifetime_dynamic (per bridge, dask)  →  ext
 
 A "day" is ``86 400 s`` of the sampler's stream (its gaps and speeds set the daily flow,
 which the static file records as ``vehicles_per_day``); a year is ``days_per_year`` such
-blocks.  Magnitudes in the governing sense (module docstring of
+blocks.  Magnitudes: the largest in either sense (module docstring of
 :mod:`bridgevbi.extremes.lifetime`).
 """
 
@@ -33,6 +32,7 @@ import multiprocessing
 import warnings
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -54,7 +54,13 @@ from bridgevbi.study.config import (
 )
 from bridgevbi.study.pipeline import sample_bridge_section, sample_output_section, study_lanes
 from bridgevbi.study.runner import run_samples
-from bridgevbi.study.seeds import LIFETIME, SeedStream, lifetime_block_seed, lifetime_draw_rng
+from bridgevbi.study.seeds import (
+    LIFETIME,
+    lifetime_block_seed,
+    lifetime_draw_rng,
+    lifetime_solve_root,
+    lifetime_statistics_rng,
+)
 from bridgevbi.study.tables import write_table
 from bridgevbi.traffic.events import events_to_scenarios
 from bridgevbi.traffic.sampler import sample_traffic
@@ -147,6 +153,12 @@ def _block_pass(config: dict, bridge_name: str, modal_path, blocks: list[int], r
     out = []
     for b in blocks:
         table = _block_traffic(settings, config["seed"], b, record, start)
+        if len(table) == 0:
+            raise ScenarioError(
+                "lifetime.block_days",
+                f"block {b} of the record has no vehicles: a block must hold traffic for its maximum "
+                f"to mean anything (longer blocks, or a denser {settings['traffic']!r} stream)",
+            )
         out.append(
             lt.static_block(
                 table,
@@ -359,7 +371,6 @@ def lifetime_dynamic_stage(
     events_path,
     summary_path,
     modal_path,
-    roughness_path,
     output,
     chunk_dir,
     n_workers: int = 1,
@@ -370,39 +381,36 @@ def lifetime_dynamic_stage(
     each of ``lifetime.road_classes`` and write their summaries (``output``, NetCDF, the
     samples of :func:`bridgevbi.study.runner.run_samples` with ``block``, ``event_id``,
     ``critical``, ``fatigue_draws`` and ``fatigue_probability``; with ``fatigue`` keys each
-    sample's Miner damage, dynamic and static)."""
+    sample's Miner damage, dynamic and static).
 
+    Every sample crosses a road surface of its own, generated in the solve from its seed
+    (spawn key (4, k, i), :func:`bridgevbi.study.seeds.lifetime_solve_root`): the study's
+    stored realizations are as many as its Monte Carlo events, and thousands of kept
+    events cycling through them would make the block maxima share surfaces, their
+    intervals too narrow and the results depend on ``events_per_bridge``."""
     settings = lifetime_settings(config)
     index, bridge = lifetime_bridge_entry(config, bridge_name)
     vehicles = read_frame(events_path)
     events = read_frame(summary_path).set_index("event_id")
-    with xr.open_dataset(roughness_path) as rds:
-        n_real = rds.sizes["realization"]
-        file_classes = [str(c) for c in rds["road_class"].values]
-    surfaces = str(Path(roughness_path).resolve())
     bridge_section = sample_bridge_section(bridge, modal_path)
     output_section = sample_output_section(bridge)
     ids = sorted(vehicles["event_id"].unique())
-    scenarios, metadata = [], []
+    road: dict[str, Any] = {"approach_length": float(config["lead_in_length"])}
+    if config.get("track_spacing") is not None:
+        road["track_spacing"] = config["track_spacing"]
+        if config.get("coherence") is not None:
+            road["coherence"] = config["coherence"]
     per_class = {
         c: events_to_scenarios(
-            vehicles,
-            bridge_section,
-            {"roughness": c, "approach_length": float(config["lead_in_length"])},
-            dict(config["solver"]),
-            output_section,
+            vehicles, bridge_section, {**road, "roughness": c}, dict(config["solver"]), output_section
         )
         for c in settings["road_classes"]
     }
+    scenarios, metadata = [], []
     for k, eid in enumerate(ids):
         row = events.loc[eid]
         for c in settings["road_classes"]:
-            sc = per_class[c][k]
-            realization = k % n_real
-            sc["road"]["roughness"] = {"file": surfaces, "class": c, "realization": realization}
-            if c not in file_classes:
-                raise ScenarioError("lifetime.road_classes", f"{surfaces} has no realizations of class {c}")
-            scenarios.append(sc)
+            scenarios.append(per_class[c][k])
             metadata.append(
                 {
                     "bridge": bridge_name,
@@ -412,7 +420,6 @@ def lifetime_dynamic_stage(
                     "critical": int(row["critical"]),
                     "fatigue_draws": int(row["fatigue_draws"]),
                     "fatigue_probability": float(row["fatigue_probability"]),
-                    "roughness_realization": int(realization),
                 }
             )
     with xr.open_dataset(static_path) as sds:
@@ -423,9 +430,6 @@ def lifetime_dynamic_stage(
             "curve": fatigue["curve"],
             "stress_per_moment": [fatigue["stress_per_moment"]] * len(scenarios),
         }
-    # the solves' own random stream (no sample here generates roughness: every sample
-    # crosses a stored realization), apart from the main study's solve stream
-    root = SeedStream("lifetime_solve", LIFETIME.spawn_key + (int(index), 2), "").root(config["seed"])
     samples = run_samples(
         scenarios,
         chunk_dir,
@@ -434,12 +438,16 @@ def lifetime_dynamic_stage(
         scheduler_address=scheduler_address,
         metadata=metadata,
         log=log,
-        seed=root,
-        input_files=[str(Path(modal_path).resolve()), surfaces],
+        seed=lifetime_solve_root(config["seed"], index),
+        input_files=[str(Path(modal_path).resolve())],
         fatigue=fatigue,
     )
     samples.attrs["bridge_name"] = bridge_name
     samples.attrs["title"] = "bridgevbi lifetime: the critical and fatigue events solved with dynamics"
+    samples.attrs["seed_rule"] = (
+        "road roughness of sample i: generated in the solve from "
+        f"SeedSequence(study_seed, spawn_key=(4, {index}, i)) (bridgevbi.study.seeds.lifetime_solve_root)"
+    )
     return write_netcdf_atomic(samples, output)
 
 
@@ -462,6 +470,30 @@ def dynamic_block_maxima(samples: xr.Dataset, n_blocks: int, road_class: str, re
         rows = use & (block == b)
         if rows.any():
             out[b] = np.nanmax(peak[rows], axis=0)
+    return out
+
+
+def winner_rank(samples: xr.Dataset, n_blocks: int, road_class: str, response: str) -> np.ndarray:
+    """(n_blocks, n_st) the static rank (1 = the largest static peak at the station, by the
+    engine's static response) among the block's solved critical events of the event that
+    gives the dynamic block maximum (0 for a block without one).  A maximum often given by
+    the k-th event says the (k + 1)-th, unsolved, would sometimes give it: k is short."""
+    peak = samples[f"peak_{response}"].values
+    static = samples[f"peak_static_{response}"].values
+    block = samples["block"].values.astype(int)
+    use = (samples["road_class"].values.astype(str) == road_class) & (
+        samples["critical"].values.astype(int) == 1
+    )
+    out = np.zeros((n_blocks, peak.shape[-1]), np.int64)
+    for b in range(n_blocks):
+        rows = np.flatnonzero(use & (block == b))
+        if rows.size == 0:
+            continue
+        for j in range(peak.shape[-1]):
+            if not np.isfinite(peak[rows, j]).any():
+                continue
+            win = rows[np.nanargmax(peak[rows, j])]
+            out[b, j] = 1 + int(np.sum(static[rows, j] > static[win, j]))
     return out
 
 
@@ -503,14 +535,27 @@ def bridge_extremes(static: xr.Dataset, dynamic: xr.Dataset, settings: dict, rng
     gpd_level = np.full((3, n_t, n_r, n_st), np.nan)
     mean_daf = np.full((len(classes), n_r, n_st), np.nan)
     sense = np.zeros((n_r, n_st), np.int64)
+    opposite = np.zeros((n_r, n_st))  # share of the static block maxima of the other sense
+    last_rank = np.full((len(classes), n_r, n_st), np.nan)  # blocks won by the k-th or a lower event
     rows = []
     for i, r in enumerate(responses):
         for j in range(n_st):
             signed = static["block_maximum"].values[:, i, j]
             sense[i, j] = _sense(signed)
             maxima[0, :, i, j] = np.abs(signed)
+            opposite[i, j] = float(np.mean(np.sign(signed) == -sense[i, j]))
+            if opposite[i, j] > 0.05:
+                logging.warning(
+                    "%s at x = %g m: %.0f %% of the static block maxima are of the other sense; the "
+                    "fits take the largest magnitude in either sense and mix the two there",
+                    r,
+                    float(stations[j]),
+                    100 * opposite[i, j],
+                )
         for k, c in enumerate(classes):
             maxima[k + 1, :, i, :] = dynamic_block_maxima(dynamic, n_blocks, c, r)
+            ranks = winner_rank(dynamic, n_blocks, c, r)
+            last_rank[k, i] = np.mean(ranks >= int(settings["critical_events_per_block"]), axis=0)
             use = (dynamic["road_class"].values.astype(str) == c) & (
                 dynamic["critical"].values.astype(int) == 1
             )
@@ -563,6 +608,7 @@ def bridge_extremes(static: xr.Dataset, dynamic: xr.Dataset, settings: dict, rng
                         "largest_block_maximum": float(np.nanmax(maxima[ci, :, i, j]))
                         if np.isfinite(maxima[ci, :, i, j]).any()
                         else np.nan,
+                        "opposite_sense_share": opposite[i, j],
                     }
                     if ci == 0:
                         row.update(
@@ -584,6 +630,7 @@ def bridge_extremes(static: xr.Dataset, dynamic: xr.Dataset, settings: dict, rng
                                 "dynamic_ratio_lower": ratio_lo[k, ti, i, j],
                                 "dynamic_ratio_upper": ratio_hi[k, ti, i, j],
                                 "mean_daf_critical_events": mean_daf[k, i, j],
+                                "maximum_from_rank_k_share": last_rank[k, i, j],
                             }
                         )
                     rows.append(row)
@@ -604,7 +651,7 @@ def bridge_extremes(static: xr.Dataset, dynamic: xr.Dataset, settings: dict, rng
                 ("case", "block", "response", "station"),
                 maxima,
                 {
-                    "long_name": "block maximum magnitude in the governing sense (static; dynamic: the "
+                    "long_name": "block maximum magnitude, the largest in either sense (static; dynamic: the "
                     "largest of the block's solved critical events)",
                     "units": "N m | m",
                 },
@@ -657,7 +704,7 @@ def bridge_extremes(static: xr.Dataset, dynamic: xr.Dataset, settings: dict, rng
             "confidence": es.confidence,
             "interval_method": "profile likelihood (return levels); paired bootstrap of the blocks, "
             "percentile (dynamic ratio, dynamic fatigue factor)",
-            "units": "bending_moment N m, displacement m (magnitudes in the governing sense)",
+            "units": "bending_moment N m, displacement m (magnitudes, the largest in either sense)",
         },
     )
     return stats, extremes, pd.DataFrame(fatigue_rows)
@@ -688,8 +735,11 @@ def _fatigue(static, dynamic, classes, years, confidence, n_boot, rng, n_per_blo
         blocks = dynamic["block"].values[rep].astype(int)
         for j in range(stations.size):
             dff[k, :, j] = lt.hansen_hurwitz_ratio(dyn[:, j], sta[:, j], p, blocks, confidence, n_boot, rng)
-            per_block = np.bincount(blocks, weights=sta[:, j] / p, minlength=record.shape[0]) / n_per_block
-            share[k, :, j] = lt.block_ratio(per_block, record[:, j], confidence, n_boot, rng)
+            if k == 0:  # a static quantity: the same draws on every class, estimated once
+                per_block = (
+                    np.bincount(blocks, weights=sta[:, j] / p, minlength=record.shape[0]) / n_per_block
+                )
+                share[:, :, j] = lt.block_ratio(per_block, record[:, j], confidence, n_boot, rng)
             dynamic_year = dff[k, 0, j] * static_year[j]
             rows.append(
                 {
@@ -734,8 +784,8 @@ def extremes_stage(config: dict, static: dict, dynamic: dict, outputs: dict, tab
     settings = lifetime_settings(config)
     written = []
     frames: dict[str, list[pd.DataFrame]] = {"extremes": [], "fatigue": []}
-    for b, (name, path) in enumerate(outputs.items()):
-        rng = np.random.default_rng(LIFETIME.child(config["seed"], 10_000 + b))
+    for name, path in outputs.items():
+        rng = lifetime_statistics_rng(config["seed"], [x["name"] for x in config["bridges"]].index(name))
         with xr.open_dataset(static[name]) as s, xr.open_dataset(dynamic[name]) as d:
             s, d = s.load(), d.load()
         stats, ext, fat = bridge_extremes(s, d, settings, rng)
@@ -750,7 +800,7 @@ def extremes_stage(config: dict, static: dict, dynamic: dict, outputs: dict, tab
         "critical_events_per_block": int(settings["critical_events_per_block"]),
         "road_classes": ", ".join(settings["road_classes"]),
         "confidence": float(settings["confidence"]),
-        "units": "SI: bending moment N m, displacement m; magnitudes in the governing sense "
+        "units": "SI: bending moment N m, displacement m; magnitudes, the largest in either sense "
         "(sense +1 sagging / upward, -1 hogging / downward)",
     }
     for key, stem in tables.items():
@@ -838,8 +888,15 @@ def _markdown(key: str, frame: pd.DataFrame) -> pd.DataFrame:
         "critical events solved with the coupled engine), intervals by profile likelihood.",
         "Dynamic ratio: dynamic over static return level at the same period; interval by a paired "
         "bootstrap of the blocks.",
-        "sense: + sagging moment / upward displacement, - hogging / downward; levels are magnitudes.",
+        "sense: + sagging moment / upward displacement, - hogging / downward, the sign of most static "
+        "block maxima; the levels are magnitudes, the largest in either sense. Near a point of "
+        "contraflexure both senses occur and the fits mix them: opposite_sense_share in the CSV says "
+        "how often (a warning in the extremes log above 5 %).",
         "A response that vanishes at a station (the displacement over a support) has no rows.",
+        "maximum_from_rank_k_share (CSV): the share of blocks whose dynamic maximum came from the "
+        "k-th largest static event solved, or a lower one critical elsewhere; where it is large, "
+        "unsolved events would sometimes win and the dynamic levels are low: raise "
+        "critical_events_per_block.",
         "The GPD fits of the static event peaks are in the CSV (gpd_*); the event-average DAF of the "
         "Monte Carlo study and the code values are in daf_summary.md and code_comparison.md.",
     ]

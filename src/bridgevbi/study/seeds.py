@@ -15,8 +15,13 @@ solve      ``(1, i)``        the roughness of sample ``i`` generated in the solv
 roughness  ``(2, b, c, r)``  realization ``r`` of ISO 8608 class rank ``c`` (A = 0 ... H = 7) on
                              bridge number ``b`` (:func:`roughness_seed`)
 lifetime   ``(3, b)``        the traffic of block ``b`` of the lifetime record
-                             (:func:`lifetime_block_seed`, an integer) and ``(3, b, 1)`` its
-                             fatigue draws (:func:`lifetime_draw_rng`)
+                             (:func:`lifetime_block_seed`, a 128-bit integer) and ``(3, b, 1)``
+                             its fatigue draws (:func:`lifetime_draw_rng`)
+lt_solve   ``(4, k, i)``     the road roughness of sample ``i`` of the lifetime solves on bridge
+                             number ``k`` (the root of :func:`lifetime_solve_root`): every
+                             kept event and class crosses a surface of its own
+lt_stats   ``(5, k)``        the bootstraps of bridge ``k``'s lifetime statistics
+                             (:func:`lifetime_statistics_rng`)
 ========== ================= ====================================================================
 
 The spawn keys are those of ``SeedSequence(study_seed).spawn(...)`` (the children of a
@@ -86,15 +91,40 @@ LIFETIME = SeedStream(
     "and its fatigue draws (spawn key (3, b, 1))",
 )
 
+#: The lifetime solves of bridge ``k``: ``(4, k)``, sample ``i`` ``(4, k, i)``.
+LIFETIME_SOLVE = SeedStream(
+    "lt_solve",
+    (4,),
+    "the road roughness of sample i of the lifetime solves on bridge k (spawn key (4, k, i))",
+)
+#: The lifetime statistics of bridge ``k``: ``(5, k)``.
+LIFETIME_STATISTICS = SeedStream(
+    "lt_stats", (5,), "the bootstraps of the lifetime statistics of bridge k (spawn key (5, k))"
+)
+
 #: All streams, by name.
-STREAMS = {s.name: s for s in (TRAFFIC, SOLVE, ROUGHNESS, LIFETIME)}
+STREAMS = {s.name: s for s in (TRAFFIC, SOLVE, ROUGHNESS, LIFETIME, LIFETIME_SOLVE, LIFETIME_STATISTICS)}
 
 
 def lifetime_block_seed(study_seed: int, block: int) -> int:
     """Integer seed of the sampler of block ``block`` of the lifetime record: the same
-    traffic crosses every bridge of the study, and a block's traffic does not depend on
-    how many blocks the record has."""
-    return int(LIFETIME.child(study_seed, block).generate_state(1, dtype=np.uint32)[0])
+    traffic crosses every bridge, and a block's traffic does not depend on how many
+    blocks the record has.  128 bits (four words of the block's sequence), so that no two
+    days of a long record draw the same traffic (32 bits would give a 7 % chance of a
+    repeated day among 25 000)."""
+    words = LIFETIME.child(study_seed, block).generate_state(4, dtype=np.uint32)
+    return int(sum(int(w) << (32 * i) for i, w in enumerate(words)))
+
+
+def lifetime_solve_root(study_seed: int, bridge_index: int) -> np.random.SeedSequence:
+    """The ``seed`` of :func:`bridgevbi.study.run_samples` for bridge ``bridge_index``'s
+    lifetime solves: sample i draws its roughness from spawn key (4, k, i)."""
+    return LIFETIME_SOLVE.child(study_seed, bridge_index)
+
+
+def lifetime_statistics_rng(study_seed: int, bridge_index: int) -> np.random.Generator:
+    """The generator of bridge ``bridge_index``'s lifetime bootstraps (spawn key (5, k))."""
+    return np.random.default_rng(LIFETIME_STATISTICS.child(study_seed, bridge_index))
 
 
 def lifetime_draw_rng(study_seed: int, block: int) -> np.random.Generator:
