@@ -6,7 +6,7 @@
 # engine on roads of classes A and B; GEV/GPD return levels at 75, 100 and 1000 years, the
 # assessment dynamic ratio and the dynamic fatigue factor (EN 1993-1-9 detail category 71).
 # Beside it, a small Monte Carlo DAF study of the same traffic (30 events per bridge).
-#   snakemake --cores 2 --configfile config/studies/lifetime.yaml      (about 10 minutes)
+#   snakemake --cores 2 --configfile config/studies/lifetime.yaml      (7 minutes on 2 cores)
 study: lifetime
 seed: 1975
 bridges:
