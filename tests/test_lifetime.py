@@ -61,7 +61,6 @@ def block():
         rng=np.random.default_rng(1),
         curve=curve,
         stress_per_moment=np.array([1 / (0.02 * 1e6)] * 2),
-        duration=1800.0,
     )
     return bridge, table, tables, res
 
@@ -336,3 +335,18 @@ def test_hansen_hurwitz_covers_the_record_ratio_with_a_proxy_and_a_cut_off():
         )
         hits += lo <= truth <= hi
     assert hits >= 34, hits
+
+
+def test_the_package_defaults_of_the_lifetime_keys_are_the_study_schemas():
+    """The stages' fallbacks for calls without the workflow equal the schema's defaults."""
+    from pathlib import Path
+
+    import yaml
+
+    from bridgevbi.study.config import FATIGUE_DEFAULTS, LIFETIME_DEFAULTS
+
+    schema_file = Path(__file__).resolve().parents[1] / "workflow" / "schemas" / "config.schema.yaml"
+    schema = yaml.safe_load(schema_file.read_text(encoding="utf-8"))
+    for key, table in (("lifetime", LIFETIME_DEFAULTS), ("fatigue", FATIGUE_DEFAULTS)):
+        props = schema["properties"][key]["properties"]
+        assert table == {k: props[k]["default"] for k in table}, key

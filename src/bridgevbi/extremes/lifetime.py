@@ -28,12 +28,13 @@ lines (:func:`bridgevbi.extremes.static.static_history`, eq. 1 there).  From tha
   estimator: not unbiased for a finite number of draws), whatever the proxy (a good proxy
   only narrows its interval).
 
-Extreme values (:func:`block_statistics`): GEV fits of the static and each road class's
-dynamic block maxima (:mod:`bridgevbi.extremes.evt`, magnitudes: the largest in either sense),
-return levels with profile-likelihood intervals, the GPD of the static event peaks above
-the threshold, and the assessment dynamic ratio z_T,dyn / z_T,stat with a paired
-bootstrap over blocks (the same blocks resampled for both fits, so that their
-correlation, which the ratio's interval depends on, is kept).
+Extreme values (:func:`gev_levels`, :func:`gpd_levels`, :func:`ratio_interval`): GEV fits
+of the static and each road class's dynamic block maxima (:mod:`bridgevbi.extremes.evt`;
+magnitudes, the largest in either sense), return levels with profile-likelihood
+intervals, the GPD of the static event peaks above the threshold, and the assessment
+dynamic ratio z_T,dyn / z_T,stat with a paired bootstrap over blocks (the same blocks
+resampled for both fits, so that their correlation, which the ratio's interval depends
+on, is kept).
 
 Units: forces [N], moments [N m], displacements [m], times [s].  A block maximum is the
 effect of largest magnitude in either sense; the study reports the sense of most static
@@ -79,8 +80,6 @@ class BlockStatic:
     Attributes
     ----------
     n_vehicles, n_events : int
-    duration : float
-        The block's length [s].
     maxima : ndarray (n_resp, n_st)
         Static block maximum, the effect of largest magnitude, signed.
     maxima_event : ndarray (n_resp, n_st) int
@@ -104,7 +103,6 @@ class BlockStatic:
 
     n_vehicles: int
     n_events: int
-    duration: float
     maxima: FloatArray
     maxima_event: IntArray
     top_peaks: FloatArray
@@ -138,7 +136,6 @@ def static_block(
     rng: np.random.Generator | None = None,
     curve: SNCurve | None = None,
     stress_per_moment: FloatArray | None = None,
-    duration: float | None = None,
 ) -> BlockStatic:
     """The static pass of one block (module docstring).
 
@@ -161,8 +158,6 @@ def static_block(
         For the fatigue draws.
     curve : SNCurve, optional
         With ``stress_per_moment`` [MPa per N m] per station: the block's static damage.
-    duration : float, optional
-        The block's length [s] (default the traffic's span).
     """
     responses = list(tables)
     if len(table) == 0:
@@ -208,7 +203,6 @@ def static_block(
     return BlockStatic(
         n_vehicles=len(table),
         n_events=n_events,
-        duration=float(duration if duration is not None else (end.max() if n_events else 0.0)),
         maxima=maxima,
         maxima_event=ids[maxima_event],
         top_peaks=top_peaks,
@@ -301,21 +295,21 @@ def gpd_levels(peaks: FloatArray, threshold: float, years: float, settings: Extr
     nan = np.full(len(settings.return_periods), np.nan)
     n_exceed = int(np.sum(x > threshold))
     if n_exceed < 10:
-        return {"fit": None, "level": nan, "lower": nan, "upper": nan, "n": n_exceed}
+        return {"fit": None, "level": nan, "lower": nan, "upper": nan}
     fit = fit_gpd(x, threshold, n_exceed / years)
     level = np.array([fit.return_level(t) for t in settings.return_periods])
     if fit.shape >= 1.0:  # as in gev_levels
         logging.getLogger("bridgevbi.extremes").warning(
             "GPD shape %.2f >= 1 from %d exceedances: intervals left open", fit.shape, n_exceed
         )
-        return {"fit": fit, "level": level, "lower": nan, "upper": nan, "n": n_exceed}
+        return {"fit": fit, "level": level, "lower": nan, "upper": nan}
     bounds = np.array(
         [
             _guarded(lambda t=t: gpd_return_level_interval(fit, t, settings.confidence))
             for t in settings.return_periods
         ]
     )
-    return {"fit": fit, "level": level, "lower": bounds[:, 0], "upper": bounds[:, 1], "n": n_exceed}
+    return {"fit": fit, "level": level, "lower": bounds[:, 0], "upper": bounds[:, 1]}
 
 
 def ratio_interval(

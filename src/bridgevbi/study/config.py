@@ -228,27 +228,21 @@ def fatigue_settings(config: dict, bridge: dict, stations) -> dict | None:
 def check_lifetime(config: dict) -> None:
     """The checks of the lifetime keys that need the rest of the study config (before any
     job runs): :func:`lifetime_settings`, beams only, and the fatigue section modulus of
-    each bridge (per station where the bridge lists its stations)."""
-    settings = lifetime_settings(
-        {**config, "lifetime": {k: v for k, v in config["lifetime"].items() if v is not None}}
-    )
+    each bridge (per station where the bridge lists its stations; a built-in beam's
+    default stations are its spans' midpoints, an imported model's are checked by the
+    stage, which reads it)."""
+    lifetime_settings(config)
+    w = (config.get("fatigue") or {}).get("section_modulus")
     for bridge in config["bridges"]:
-        lifetime_bridge_entry(config, bridge["name"])
-        stations = bridge.get("stations") or bridge.get("spans") or [0.0]
-        w = (config.get("fatigue") or {}).get("section_modulus")
-        if isinstance(w, dict) and isinstance(w.get(bridge["name"]), list) and not bridge.get("stations"):
+        name = bridge["name"]
+        lifetime_bridge_entry(config, name)
+        stations = bridge.get("stations")
+        if not stations and isinstance(w, dict) and isinstance(w.get(name), list):
             raise ScenarioError(
-                f"fatigue.section_modulus.{bridge['name']}",
+                f"fatigue.section_modulus.{name}",
                 "a list needs the bridge's stations (one value per station); give one value otherwise",
             )
-        fatigue_settings(
-            config,
-            bridge,
-            stations
-            if bridge.get("stations")
-            else [0.0] * (len(bridge["spans"]) if bridge.get("spans") else 1),
-        )
-    del settings
+        fatigue_settings(config, bridge, stations or [0.0] * len(bridge.get("spans") or [0.0]))
 
 
 def lifetime_bridge_entry(config: dict, name: str) -> tuple[int, dict]:

@@ -148,7 +148,6 @@ def _block_pass(config: dict, bridge_name: str, modal_path, blocks: list[int], r
     curve = SNCurve(**fatigue["curve"]) if fatigue else None
     scale = np.asarray(fatigue["stress_per_moment"]) if fatigue else None
     tables = {r: InfluenceTables.from_bridge(model, r, stations, n_lanes) for r in lt.RESPONSES}
-    seconds = float(settings["block_days"]) * DAY
     start = wim_blocks(settings, record)[1] if record is not None else 0.0
     out = []
     for b in blocks:
@@ -172,7 +171,6 @@ def _block_pass(config: dict, bridge_name: str, modal_path, blocks: list[int], r
                 rng=lifetime_draw_rng(config["seed"], b),
                 curve=curve,
                 stress_per_moment=scale,
-                duration=seconds,
             )
         )
     return out
