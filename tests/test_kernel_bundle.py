@@ -16,7 +16,14 @@ def test_bundle_arrays_are_read_only_and_contiguous_and_scalars_plain():
     event = prepare(_TINY_EVENT, rng=np.random.default_rng(0))
     inputs = kernel_inputs(event.problem, event.newmark, event.models, store_vehicle=False)
     assert isinstance(inputs, KernelInputs)
-    scalars = {"n_steps": int, "store_vehicle": bool, "rx0": float, "rdx": float, "dt": float}
+    scalars = {
+        "n_steps": int,
+        "store_vehicle": bool,
+        "rx0": float,
+        "rdx": float,
+        "dt": float,
+        "n_forces": int,
+    }
     for name, value in inputs._asdict().items():
         if name in scalars:
             assert type(value) is scalars[name], name

@@ -8,6 +8,7 @@ and set-up reused from another sample of the same event must give the same bits 
 computing them afresh.
 """
 
+import dataclasses
 import warnings
 
 import numpy as np
@@ -200,8 +201,10 @@ def test_static_response_of_other_steps_is_not_reused():
     event = prepare(TRAFFIC, np.random.default_rng(10))
     result = bridgevbi.simulation.solve(event, store_vehicle=False)
     fresh, static, _ = event_responses(event, result)
+    # statics computed with no contact simulated at any step (forces NaN over the windows)
     wrong = StaticResponse(
-        {k: np.zeros_like(v) for k, v in static.values.items()}, np.zeros_like(static.simulated)
+        {k: np.zeros_like(v) for k, v in static.values.items()},
+        dataclasses.replace(static.simulated, values=np.full_like(static.simulated.values, np.nan)),
     )
     again, used, _ = event_responses(event, result, wrong)
     assert used is not wrong

@@ -56,11 +56,14 @@ the output histories) through :func:`_setup`.
 #   leaf_vec  extension rows δ_e = row · z of the leaf springs, flattened [-, m/rad]
 #   leaf_ff, leaf_beta   friction force F_f [N] and β [m] of each leaf spring
 #   n_steps   number of time points; store_vehicle whether Z, Zd, Zdd are kept
+#   pw        (C,) where contact c's force at step n is stored: P[pw[c] + n], its
+#             vehicle's window of steps (solve.problem.ContactForces); n_forces len(P)
 # State and work arrays
 #   q, qd, qdd      modal coordinates [kg^1/2 m] and rates, (n_t, nm)
 #   qrow, qdrow     one step's row of q, q̇; qk the iterative method's estimate of q_n
 #   z, zd, zdd      vehicle DOFs now [m or rad] and rates, (D,); zt, zdt, zddt trial values
-#   Z, Zd, Zdd      their histories (NaN while inactive); P contact forces [N], (n_t, C)
+#   Z, Zd, Zdd      their histories (NaN while inactive)
+#   P               contact forces [N] over each vehicle's window, flat (P[pw[c] + n])
 #   iters           iterations per step (negative: stopped by the cap)
 #   phi, dphi       φ(x_c), φ'(x_c) at each contact, (C, nm); onb contact on the deck
 #   rr, rs          road elevation [m] and slope [-] under each contact
@@ -182,6 +185,8 @@ class KernelInputs(NamedTuple):
     leaf_vec: FloatArray
     leaf_ff: FloatArray
     leaf_beta: FloatArray
+    pw: IntArray
+    n_forces: int
 
 
 @numba.njit(**_JIT)
@@ -394,7 +399,7 @@ def _activate(
         az = 0.0
         for s_ in range(nd):
             az += Af[ao + (c - c0) * nd + s_] * z[d0 + s_]
-        P[n, c] = W[c] + ck[c] * (u[c] - az) + cc[c] * ud[c]
+        P[inp.pw[c] + n] = W[c] + ck[c] * (u[c] - az) + cc[c] * ud[c]
 
 
 @numba.njit(**_JIT)
@@ -483,7 +488,7 @@ def _initial_state(
             if active[0, i]:
                 for c in range(con_ptr[i], con_ptr[i + 1]):
                     if onb[c]:
-                        f -= phi[c, m] * P[0, c]
+                        f -= phi[c, m] * P[inp.pw[c]]
         qdd[0, m] = f - omega[m] * omega[m] * q[0, m]
 
 
@@ -955,8 +960,9 @@ def _airborne_operators(
 
 
 @numba.njit(**_JIT)
-def _histories(n_steps: int, nm: int, NC: int, ND: int, store_vehicle: bool) -> Histories:
-    """Output arrays of the kernels (vehicle histories only when kept)."""
+def _histories(n_steps: int, nm: int, NC: int, ND: int, store_vehicle: bool, n_forces: int) -> Histories:
+    """Output arrays of the kernels (vehicle histories only when kept; the contact forces
+    over the vehicles' windows, ``n_forces`` values)."""
     nz = n_steps if store_vehicle else 1
     nd = ND if store_vehicle else 0
     return (
@@ -966,7 +972,7 @@ def _histories(n_steps: int, nm: int, NC: int, ND: int, store_vehicle: bool) -> 
         np.full((nz, nd), np.nan),
         np.full((nz, nd), np.nan),
         np.full((nz, nd), np.nan),
-        np.full((n_steps, NC), np.nan),
+        np.full(n_forces, np.nan),
         np.ones(n_steps, dtype=np.int64),
     )
 
@@ -1020,7 +1026,7 @@ def _setup(inp: KernelInputs) -> _Setup:
     V = inp.lane.size
     NC = inp.coff.size
     ND = inp.dof_ptr[V]
-    q, qd, qdd, Z, Zd, Zdd, P, iters = _histories(inp.n_steps, nm, NC, ND, inp.store_vehicle)
+    q, qd, qdd, Z, Zd, Zdd, P, iters = _histories(inp.n_steps, nm, NC, ND, inp.store_vehicle, inp.n_forces)
     z = np.zeros(ND)
     zd = np.zeros(ND)
     zdd = np.zeros(ND)
@@ -1125,7 +1131,7 @@ def _coupled_kernel(inp: KernelInputs, modal_solve: int, unilateral: bool) -> Hi
         inp.amat_ptr,
     )
     Mf, Cf, Khinv, Af, Yf = inp.Mf, inp.Cf, inp.Khinv, inp.Af, inp.Yf
-    ck, cc, W = inp.ck, inp.cc, inp.W
+    ck, cc, W, pw = inp.ck, inp.cc, inp.W, inp.pw
     nm = omega.size
     V = inp.lane.size
     NC = inp.coff.size
@@ -1245,16 +1251,16 @@ def _coupled_kernel(inp: KernelInputs, modal_solve: int, unilateral: bool) -> Hi
                     pc = p0[c]
                     for cp in range(c0, c1):
                         pc += Yf[co + (c - c0) * nc + (cp - c0)] * ev[cp]
-                    P[n, c] = pc
+                    P[pw[c] + n] = pc
                 if unilateral:
                     for c in range(c0, c1):
                         if air[c]:
-                            P[n, c] = 0.0
+                            P[pw[c] + n] = 0.0
                             if eg[c] >= ev[c]:
                                 air[c] = False
                                 n_air[i] -= 1
                                 changed = True
-                        elif P[n, c] < 0.0:
+                        elif P[pw[c] + n] < 0.0:
                             air[c] = True
                             n_air[i] += 1
                             changed = True
@@ -1318,7 +1324,7 @@ def _iterative_kernel(inp: KernelInputs, tolerance: float, max_iterations: int) 
     a, omega, zeta, active, store_vehicle = inp.a, inp.omega, inp.zeta, inp.active, inp.store_vehicle
     dof_ptr, con_ptr, mat_ptr, amat_ptr = inp.dof_ptr, inp.con_ptr, inp.mat_ptr, inp.amat_ptr
     Mf, Cf, Khinv, Af = inp.Mf, inp.Cf, inp.Khinv, inp.Af
-    ck, cc, W = inp.ck, inp.cc, inp.W
+    ck, cc, W, pw = inp.ck, inp.cc, inp.W, inp.pw
     nm = omega.size
     V = inp.lane.size
     NC = inp.coff.size
@@ -1381,7 +1387,7 @@ def _iterative_kernel(inp: KernelInputs, tolerance: float, max_iterations: int) 
                         arow = Af[ao + (c - c0) * nd + s_]
                         az += arow * zt[d0 + s_]
                         azd += arow * zdt[d0 + s_]
-                    P[n, c] = W[c] - ck[c] * (az - u[c]) - cc[c] * (azd - ud[c])
+                    P[pw[c] + n] = W[c] - ck[c] * (az - u[c]) - cc[c] * (azd - ud[c])
             # bridge under these forces (uncoupled modal equations)
             for m in range(nm):
                 f = rhs[m]
@@ -1389,7 +1395,7 @@ def _iterative_kernel(inp: KernelInputs, tolerance: float, max_iterations: int) 
                     if active[n, i]:
                         for c in range(con_ptr[i], con_ptr[i + 1]):
                             if onb[c]:
-                                f -= phi[c, m] * P[n, c]
+                                f -= phi[c, m] * P[pw[c] + n]
                 qk[m] = f / kb[m]
             change = 0.0
             for i in range(V):

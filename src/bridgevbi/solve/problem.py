@@ -11,6 +11,7 @@ force compression positive) and :mod:`bridgevbi.vehicles.model`.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import TypeAlias
 
 import numpy as np
@@ -93,13 +94,92 @@ class Problem:
 
 
 @dataclass(frozen=True)
+class ContactForces:
+    """The contact forces of an event [N], each contact over its vehicle's window only.
+
+    A vehicle takes part in a few of an event's steps (17 % of them for a vehicle of a
+    100-vehicle TVDUM platoon), so a dense (n_t, C) history is mostly NaN: 34 MB for that
+    platoon, against 6 MB for the windows.  Contact c's forces at steps
+    ``first[c] … first[c] + count[c] − 1`` are ``values[start[c] : start[c] + count[c]]``,
+    compression positive; the window runs from its vehicle's first active step to its last
+    (NaN at any inactive step between them, as in the dense form).
+
+    Attributes
+    ----------
+    values : ndarray (Σ count,) [N]
+    start, first, count : ndarray (C,) int
+        Offset in ``values``, first step and number of steps of each contact's window.
+    n_steps : int
+        Time points of the event.
+    """
+
+    values: FloatArray
+    start: IntArray
+    first: IntArray
+    count: IntArray
+    n_steps: int
+
+    @staticmethod
+    def layout(active: BoolArray, con_ptr: IntArray) -> tuple[IntArray, IntArray, IntArray]:
+        """``(start, first, count)`` of the windows for the vehicles' ``active`` (n_t, V)
+        steps and contacts ``con_ptr`` (V+1,): every contact of a vehicle gets the span
+        from its first active step to its last (none for a vehicle never active)."""
+        active = np.asarray(active, dtype=bool)
+        n_contacts: IntArray = np.diff(np.asarray(con_ptr, dtype=np.int64)).astype(np.int64)
+        any_active = active.any(axis=0)
+        first_v = np.where(any_active, np.argmax(active, axis=0), 0)
+        last_v = np.where(any_active, active.shape[0] - 1 - np.argmax(active[::-1], axis=0), -1)
+        count = np.repeat(last_v - first_v + 1, n_contacts).astype(np.int64)
+        first = np.repeat(first_v, n_contacts).astype(np.int64)
+        start = (np.cumsum(count) - count).astype(np.int64)
+        return start, first, count
+
+    @property
+    def n_contacts(self) -> int:
+        return int(self.start.size)
+
+    def window(self, c: int) -> tuple[int, FloatArray]:
+        """Contact ``c``'s first step and its forces over its window [N]."""
+        s = int(self.start[c])
+        return int(self.first[c]), self.values[s : s + int(self.count[c])]
+
+    def dense(self) -> FloatArray:
+        """The (n_t, C) history [N], NaN outside each contact's window."""
+        out = np.full((self.n_steps, self.n_contacts), np.nan)
+        for c in range(self.n_contacts):
+            first, values = self.window(c)
+            out[first : first + values.size, c] = values
+        return out
+
+    def airborne_steps(self) -> IntArray:
+        """Steps with the wheel in the air (force exactly 0, unilateral contact) per
+        contact, (C,)."""
+        zero = (self.values == 0.0).astype(np.int64)
+        cumulative = np.concatenate([[0], np.cumsum(zero)])
+        ends = self.start + self.count
+        steps: IntArray = cumulative[ends] - cumulative[self.start]
+        return steps
+
+    def same_windows(self, other: ContactForces) -> bool:
+        """Whether ``other`` has the same windows, finite at the same steps."""
+        return (
+            self.n_steps == other.n_steps
+            and np.array_equal(self.start, other.start)
+            and np.array_equal(self.first, other.first)
+            and np.array_equal(self.count, other.count)
+            and np.array_equal(np.isfinite(self.values), np.isfinite(other.values))
+        )
+
+
+@dataclass(frozen=True)
 class SolverResult:
     """Histories from a solver (n_t time points).
 
     q, q_velocity, q_acceleration : (n_t, n_modes) modal coordinates [kg^1/2 m] and rates
     z, z_velocity, z_acceleration : (n_t, n_dof_total) vehicle DOFs (NaN while inactive);
         empty (n_t, 0) when vehicle histories were not kept
-    contact_force : (n_t, C) [N], compression positive, NaN while the vehicle is inactive
+    contact_forces : ContactForces, compression positive [N], over each vehicle's window;
+        ``contact_force`` is their (n_t, C) form, NaN while the vehicle is inactive
     iterations : (n_t,) iterations per step (1 for the non-iterative methods)
     wall_time : float [s] spent in the kernel
     converged : (n_t,) bool, whether the step met the iterative method's tolerance (all
@@ -115,8 +195,14 @@ class SolverResult:
     z: FloatArray
     z_velocity: FloatArray
     z_acceleration: FloatArray
-    contact_force: FloatArray
+    contact_forces: ContactForces
     iterations: IntArray
     wall_time: float
     converged: BoolArray | None = None
     modal_solves: dict[str, int] | None = None
+
+    @cached_property
+    def contact_force(self) -> FloatArray:
+        """The contact forces as an (n_t, C) history [N], NaN while the vehicle is
+        inactive (built once, on first use)."""
+        return self.contact_forces.dense()

@@ -36,7 +36,7 @@ from bridgevbi.bridge.modal import ModalBridge
 from bridgevbi.solve.superposition import HERMITE, LINEAR, add_influence
 
 if TYPE_CHECKING:  # for the annotations only: problem.py is the solvers' side
-    from bridgevbi.solve.problem import SolverResult
+    from bridgevbi.solve.problem import ContactForces, SolverResult
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -185,12 +185,13 @@ class StaticResponse:
     values : dict
         ``{response: ndarray (n_t, n_st)}`` for the responses recovered from the model
         (``displacement`` [m], ``bending_moment`` [N m]).
-    simulated : ndarray (n_t, C) bool
-        Where the contact forces they were computed with are finite.
+    simulated : ContactForces
+        The contact forces they were computed with: their windows and the steps at which
+        they are finite (:meth:`~bridgevbi.solve.problem.ContactForces.same_windows`).
     """
 
     values: dict[str, FloatArray]
-    simulated: BoolArray
+    simulated: ContactForces
 
 
 def deck_responses(
@@ -242,15 +243,10 @@ def deck_responses(
         simulated or not.
     """
     stations = np.asarray(stations, float)
-    forces = result.contact_force
-    W = np.broadcast_to(np.asarray(static_force, float), (forces.shape[1],))
-    n_t, n_st = forces.shape[0], stations.size
-    simulated = np.isfinite(forces)
-    reuse = (
-        static is not None
-        and static.simulated.shape == simulated.shape
-        and bool(np.array_equal(static.simulated, simulated))
-    )
+    forces = result.contact_forces
+    W = np.broadcast_to(np.asarray(static_force, float), (forces.n_contacts,))
+    n_t, n_st = forces.n_steps, stations.size
+    reuse = static is not None and static.simulated.same_windows(forces)
     recovery: dict[str, str] = {}
     for response in ("displacement", "bending_moment"):
         if not bridge.has_modal_response(response, stations):
@@ -268,16 +264,15 @@ def deck_responses(
     fn = np.zeros((n_t, bridge.n_modes)) if not reuse and "modal_sum" in recovery.values() else None
     tables: dict[tuple[str, int], tuple[bool, FloatArray, FloatArray, FloatArray]] = {}
     vehicles_on_deck = np.zeros(n_t, dtype=np.int64)
-    # time along rows: each vehicle's positions and each contact's simulated steps contiguous
-    front_rows = np.ascontiguousarray(front_position.T)
-    simulated_rows = np.ascontiguousarray(simulated.T)
     for i in range(con_ptr.size - 1):
         c0, c1 = int(con_ptr[i]), int(con_ptr[i + 1])
+        # the vehicle's positions contiguous, one vehicle at a time (a copy of all of them,
+        # transposed, was 9 MB for a 100-vehicle event)
+        row = np.ascontiguousarray(front_position[:, i])
         if fn is None:
             # only the steps where the front axle is within reach of the deck can have a
             # contact on it (1 m beyond the farthest contact: far more than any rounding)
             reach = float(np.max(np.abs(direction[i] * contact_offset[c0:c1]), initial=0.0)) + 1.0
-            row = front_rows[i]
             near = np.flatnonzero((row >= bridge.start - reach) & (row <= bridge.end + reach))
             if near.size == 0:
                 continue
@@ -287,10 +282,16 @@ def deck_responses(
         first = span.start
         vehicle_on_deck = np.zeros(span.stop - span.start, dtype=bool)
         for c in range(c0, c1):
-            x = front_rows[i, span] + direction[i] * contact_offset[c]
+            x = row[span] + direction[i] * contact_offset[c]
             deck = (x >= bridge.start) & (x <= bridge.end)
             vehicle_on_deck |= deck
-            on = deck & simulated_rows[c, span]
+            # the steps of the span at which the contact was simulated (finite force)
+            f_first, f_values = forces.window(c)
+            on = np.zeros(deck.size, dtype=bool)
+            lo, hi = max(span.start, f_first), min(span.stop, f_first + f_values.size)
+            if hi > lo:
+                on[lo - span.start : hi - span.start] = np.isfinite(f_values[lo - f_first : hi - f_first])
+            on &= deck
             lane = int(contact_lane[c])
             if fn is not None:
                 fn -= bridge.shape_at(lane, x) * np.where(on, W[c], 0.0)[:, None]
@@ -301,7 +302,7 @@ def deck_responses(
                 continue
             local = slice(int(steps[0]), int(steps[-1]) + 1)
             window = slice(first + local.start, first + local.stop)
-            load = np.where(on[local], forces[window, c], 0.0)
+            load = np.where(on[local], f_values[window.start - f_first : window.stop - f_first], 0.0)
             weight = np.where(on[local], W[c], 0.0) if not reuse else None
             for response in lines:
                 key = (response, lane)
@@ -339,7 +340,7 @@ def deck_responses(
             if fn is not None:
                 statics[response] = (fn / bridge.circular_frequency**2) @ rn.T
         out[f"static_{response}"] = statics[response]
-    used = static if reuse and static is not None else StaticResponse(statics, simulated)
+    used = static if reuse and static is not None else StaticResponse(statics, forces)
     return out, used, vehicles_on_deck
 
 

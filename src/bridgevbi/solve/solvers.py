@@ -73,7 +73,7 @@ from bridgevbi.solve.kernels import (
     _iterative_kernel,
 )
 from bridgevbi.solve.newmark import NewmarkParameters
-from bridgevbi.solve.problem import FloatArray, IntArray, Problem, SolverResult
+from bridgevbi.solve.problem import ContactForces, FloatArray, IntArray, Problem, SolverResult
 from bridgevbi.vehicles.model import VehicleModel
 
 _ScalarT = TypeVar("_ScalarT", bound=np.generic)
@@ -170,6 +170,7 @@ def kernel_inputs(
     _, Ysf = _blocks(Ys)
     amat_ptr, Af = _blocks([m.contact_attachment for m in models])
     leaf_ptr, leaf_off, leaf_vec, leaf_ff, leaf_beta = _leaf_springs(models)
+    start, first, count = ContactForces.layout(problem.active, problem.con_ptr)
     k = _kernel_array
     return KernelInputs(
         n_steps=int(problem.n_steps),
@@ -213,6 +214,8 @@ def kernel_inputs(
         leaf_vec=k(leaf_vec),
         leaf_ff=k(leaf_ff),
         leaf_beta=k(leaf_beta),
+        pw=k(start - first),
+        n_forces=int(count.sum()),
     )
 
 
@@ -250,9 +253,23 @@ def _run(
 ) -> SolverResult:
     inputs = kernel_inputs(problem, newmark, models, store_vehicle)
     start = _time.perf_counter()
-    out = kernel(inputs, *extra)
+    q, qd, qdd, z, zd, zdd, forces, iterations = kernel(inputs, *extra)
     wall = _time.perf_counter() - start
-    return SolverResult(*out, wall_time=wall, converged=np.ones(int(problem.n_steps), dtype=bool))
+    windows = ContactForces(
+        forces, *ContactForces.layout(problem.active, problem.con_ptr), int(problem.n_steps)
+    )
+    return SolverResult(
+        q,
+        qd,
+        qdd,
+        z,
+        zd,
+        zdd,
+        windows,
+        iterations,
+        wall_time=wall,
+        converged=np.ones(int(problem.n_steps), dtype=bool),
+    )
 
 
 #: Tyre contact laws of the coupled method, by name: whether a tyre cannot pull.

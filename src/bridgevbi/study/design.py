@@ -63,9 +63,11 @@ class Design:
         return self._map(lambda p: _absolute(p, base))
 
     def write(self, path) -> Path:
-        """Write ``design.json`` at ``path`` (atomically) with paths relative to its folder."""
+        """Write ``design.json`` at ``path`` (atomically) with paths relative to its folder,
+        on one line: the C encoder of :mod:`json` takes no indent, and the indented file
+        of the default study's 879 samples took 0.75 s of its design stage's 3 s."""
         path = Path(path)
-        return write_json_atomic(path, self.relative_to(path.parent).to_json(), indent=1)
+        return write_json_atomic(path, self.relative_to(path.parent).to_json(), indent=None)
 
     @classmethod
     def read(cls, path) -> Design:

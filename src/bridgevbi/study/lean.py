@@ -35,7 +35,6 @@ from bridgevbi.config.scenario import Scenario
 from bridgevbi.simulation import (
     EventSetup,
     PreparedEvent,
-    airborne_time,
     deck_history,
     event_coords,
     event_dafs,
@@ -201,8 +200,11 @@ def sample_summary(sample: SolvedSample, metadata: dict | None = None) -> tuple[
         resp["static_bending_moment"],
         sample.daf["displacement"],
         sample.daf["bending_moment"],
-        contact_loss=bool(np.any(res.contact_force <= 0)),
-        max_airborne_time=float(np.max(airborne_time(res.contact_force, p.time_step), initial=0.0)),
+        contact_loss=bool(np.any(res.contact_forces.values <= 0)),
+        # airborne_time(contact_force, Δt) without the (n_t, C) form: steps × Δt per contact
+        max_airborne_time=float(
+            np.max(res.contact_forces.airborne_steps() * float(p.time_step), initial=0.0)
+        ),
         n_vehicles=len(ev.models),
         max_vehicles_on_deck=int(on_deck.max()) if on_deck.size else 0,
         total_weight=np.nansum(static_axle_loads(ev)),

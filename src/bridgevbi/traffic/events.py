@@ -45,7 +45,7 @@ import pandas as pd
 from bridgevbi.config.schema import schema_default
 from bridgevbi.errors import ScenarioError
 from bridgevbi.traffic.table import COLUMNS, _kind, make_table, validate_table
-from bridgevbi.traffic.vehicles import vehicles_from_rows
+from bridgevbi.traffic.vehicles import vehicles_from_records
 from bridgevbi.vehicles.database import load_vehicle_database
 
 #: Event types, in the order of :func:`event_statistics`.
@@ -448,12 +448,20 @@ def events_to_scenarios(
     validate_table(plain, "vehicles_by_event")
     db = load_vehicle_database(database)
     out = []
-    for eid, rows in plain.groupby("event_id", sort=True):
+    # the rows of each event in table order, the events by id (as groupby(sort=True)),
+    # taken from the table once
+    records = list(plain[list(COLUMNS)].itertuples(index=False))
+    ids = plain["event_id"].to_numpy()
+    order = np.argsort(ids, kind="stable")
+    event_ids, first = np.unique(ids[order], return_index=True)
+    bounds = [*first.tolist(), ids.size]
+    for k, eid in enumerate(event_ids):
+        rows = [records[j] for j in order[bounds[k] : bounds[k + 1]]]
         scenario = {
             "name": f"event_{int(eid)}",
             "seed": int(seed),
             "bridge": copy.deepcopy(bridge),
-            "vehicles": vehicles_from_rows(rows.reset_index(drop=True), 0.0, db),
+            "vehicles": vehicles_from_records(rows, 0.0, db),
             "road": copy.deepcopy(road),
             "solver": copy.deepcopy(solver),
             "output": copy.deepcopy(output),

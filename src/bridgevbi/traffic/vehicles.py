@@ -27,7 +27,7 @@ change on the deck is not represented.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -130,8 +130,17 @@ def vehicles_from_rows(
     loads the database once for its hundreds of events; ``db`` is only read (the parameters
     returned are new objects).
     """
+    return vehicles_from_records(list(table[list(COLUMNS)].itertuples(index=False)), time_origin, db)
+
+
+def vehicles_from_records(
+    records: Sequence[Any], time_origin: float, db: Mapping[str, dict[str, Any]]
+) -> list[dict[str, Any]]:
+    """:func:`vehicles_from_rows` for the rows as named tuples with the fields of
+    :data:`~bridgevbi.traffic.table.COLUMNS` (``DataFrame.itertuples`` of a whole stream,
+    taken once: per event it cost most of the design stage)."""
     out = []
-    for i, row in enumerate(table[list(COLUMNS)].itertuples(index=False)):
+    for i, row in enumerate(records):
         if row.model not in db:
             raise ScenarioError(
                 f"table[{i}].model", f"unknown database id {row.model!r}; expected one of {sorted(db)}"
