@@ -8,7 +8,10 @@ dt = 0.01 s), and the same vehicles as spatial models: each database entry's par
 plus a 1.8 m track and a roll radius of gyration of 0.6 m for every body (benchmark
 assumptions: the TVDUM paper gives no spatial parameters; they change the cost not at all),
 on the beam, on a spine (GJ, I_p) and on a five-girder grillage of the same spans, each
-with 50 modes.  Prints measured figures only; the kernel's wall time over its steps, best
+with 50 modes; and with lateral DOFs (TVDUM's 4 n_z + 4 and 4 n_z + 7: the lateral springs
+in Zhou & Chen's ratios to the vertical ones, upper 0.75 × the suspension, lower 1/3 of the
+tyre, the dampers equal to the vertical ones; springs 0.5 m above the roll axes) on a spine
+with lateral modes.  Prints measured figures only; the kernel's wall time over its steps, best
 of two runs after a warm-up, on one core.
 """
 
@@ -27,6 +30,7 @@ from bridgevbi.vehicles.database import load_vehicle_database
 
 LANES = [{"offset": -1.8}, {"offset": 1.8}]
 SPINE = dict(THREE_SPAN, torsional_rigidity=2.0e11, polar_mass_moment=4.0e5)
+LATERAL_SPINE = dict(SPINE, lateral_flexural_rigidity=1.5e12)
 GRILLAGE = {
     "spans": THREE_SPAN["spans"],
     "damping_ratio": 0.02,
@@ -52,6 +56,22 @@ def spatial(vehicles):
         else:
             params.update(tractor_roll_radius_of_gyration=0.6, trailer_roll_radius_of_gyration=0.6)
         out.append(dict(v, model=entry["model"] + "_3d", parameters=params))
+    return out
+
+
+def with_lateral(vehicles):
+    """The spatial vehicles with lateral DOFs (module docstring)."""
+    out = []
+    for v in vehicles:
+        p = dict(v["parameters"])
+        p.update(
+            lateral_suspension_stiffness=[0.75 * k for k in p["suspension_stiffness"]],
+            lateral_suspension_damping=p.get("suspension_damping", 0.0),
+            lateral_tyre_stiffness=[k / 3 for k in p["tyre_stiffness"]],
+            lateral_tyre_damping=p.get("tyre_damping", 0.0),
+            lateral_spring_height=0.5,
+        )
+        out.append(dict(v, parameters=p))
     return out
 
 
@@ -85,6 +105,7 @@ def main():
         ("beam, spatial vehicles (2 wheels an axle)", THREE_SPAN, solid),
         ("spine (torsion), spatial vehicles", SPINE, solid),
         ("grillage (5 girders), spatial vehicles", GRILLAGE, solid),
+        ("spine with lateral modes, lateral DOFs", LATERAL_SPINE, with_lateral(solid)),
     ]
     for label, bridge, vehicles in rows:
         event, us = case(bridge, vehicles)

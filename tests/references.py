@@ -965,3 +965,76 @@ def vehicle_on_rigid_road_leaf_springs(
     )
     assert sol.success, sol.message
     return lambda t: (sol.sol(t)[:nd], sol.sol(t)[nd : 2 * nd], sol.sol(t)[2 * nd :])
+
+
+def vehicle_on_modal_deck(
+    mass,
+    suspension_damping,
+    suspension_stiffness,
+    attachment,
+    tyre_stiffness,
+    tyre_damping,
+    static_force,
+    contacts,
+    omega,
+    zeta,
+    t_end,
+    rtol=1e-10,
+    atol=1e-14,
+    max_step=5e-4,
+):
+    """A linear vehicle whose tyres stay attached to a modal deck, by ``solve_ivp`` (DOP853).
+
+    Equations (displacements from the static equilibrium on a flat rigid road; each
+    contact c a tyre, vertical or lateral, on the deck's ordinates φ_c(t) of its line):
+
+        M z̈ + C_s ż + K_s z = Aᵀ (P − W),
+        q̈ + 2ζω q̇ + ω² q = −Σ_c φ_c P_c,
+        P_c = W_c + k_c (u_c − a_c z) + c_c (u̇_c − a_c ż),
+        u_c = φ_c · q + r_c,   u̇_c = φ_c · q̇ + v φ'_c · q + ṙ_c,
+
+    with ``contacts(t)`` giving (φ (C, n), v φ' (C, n), r (C,), ṙ (C,)) at time t: the
+    mode ordinates under each contact (zero off the deck), their time rate from the
+    motion, and the road under it.  Starts at rest (the vehicle off the deck on a flat road).
+
+    Returns
+    -------
+    (solution, force)
+        ``solution(t)`` gives (z, ż, q, q̇) stacked; ``force(t, y)`` the contact forces P.
+    """
+    from scipy.integrate import solve_ivp
+
+    M = np.asarray(mass, float)
+    Minv = np.linalg.inv(M)
+    Cs, Ks, A = (np.asarray(v, float) for v in (suspension_damping, suspension_stiffness, attachment))
+    kt, ct, W = (np.asarray(v, float) for v in (tyre_stiffness, tyre_damping, static_force))
+    omega, zeta = np.asarray(omega, float), np.asarray(zeta, float)
+    nd, nm = M.shape[0], omega.size
+
+    def force(t, y):
+        z, zd, q, qd = y[:nd], y[nd : 2 * nd], y[2 * nd : 2 * nd + nm], y[2 * nd + nm :]
+        phi, vdphi, r, rd = contacts(t)
+        u = phi @ q + r
+        ud = phi @ qd + vdphi @ q + rd
+        return W + kt * (u - A @ z) + ct * (ud - A @ zd)
+
+    def rhs(t, y):
+        z, zd, q, qd = y[:nd], y[nd : 2 * nd], y[2 * nd : 2 * nd + nm], y[2 * nd + nm :]
+        P = force(t, y)
+        phi = contacts(t)[0]
+        zdd = Minv @ (A.T @ (P - W) - Cs @ zd - Ks @ z)
+        qdd = -phi.T @ P - 2 * zeta * omega * qd - omega**2 * q
+        return np.concatenate([zd, zdd, qd, qdd])
+
+    sol = solve_ivp(
+        rhs,
+        (0.0, t_end),
+        np.zeros(2 * (nd + nm)),
+        method="DOP853",
+        rtol=rtol,
+        atol=atol,
+        max_step=max_step,
+        dense_output=True,
+    )
+    assert sol.success, sol.message
+    return sol.sol, force

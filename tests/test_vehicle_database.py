@@ -139,7 +139,9 @@ def test_builds_with_positive_static_forces(models, vid):
         np.testing.assert_allclose(mat, mat.T, rtol=0, atol=1e-9 * np.abs(mat).max())
     assert np.all(np.linalg.eigvalsh(m.mass) > 0)
     assert np.all(np.linalg.eigvalsh(m.stiffness) > 0)
-    assert np.all(m.static_contact_force > 0)
+    # the tyres on the road carry the weight; lateral tyres (the *_3d of Zhou & Chen) none
+    assert np.all(m.static_contact_force[: m.n_vertical_contacts] > 0)
+    assert np.all(m.static_contact_force[m.n_vertical_contacts :] == 0)
     assert np.all(m.contact_stiffness > 0)
 
 
@@ -288,7 +290,10 @@ def test_spatial_zhou_chen_vehicles(models, vid, roll_inertia, half_track):
     for kind in ("bounce", "pitch", "axle_hop"):
         np.testing.assert_allclose(fs[kind], fp[kind], rtol=1e-12)
     assert spatial.gross_weight == pytest.approx(planar.gross_weight, rel=1e-12)
-    np.testing.assert_allclose(spatial.static_contact_force, np.repeat(planar.static_contact_force / 2, 2))
+    nv = spatial.n_vertical_contacts
+    np.testing.assert_allclose(
+        spatial.static_contact_force[:nv], np.repeat(planar.static_contact_force / 2, 2)
+    )
     roll = spatial.dof_labels.index("body_roll")
     assert spatial.mass[roll, roll] == roll_inertia
     np.testing.assert_allclose(np.abs(spatial.contact_lateral), half_track)
@@ -298,10 +303,11 @@ def test_spatial_zhou_chen_vehicles(models, vid, roll_inertia, half_track):
 def test_zhou_chen_heavy_truck():
     """Zhou & Chen's (2014) heavy truck: the spatial model has their 11 independent vertical
     DOFs (tractor bounce, pitch, roll; trailer pitch, roll; each axle's two wheels; the pin
-    removes the trailer's bounce), the planar one the same bounce, pitch and hop
-    frequencies (1e-12), both the tables' 25 070 kg, the pin load on axle 2."""
+    removes the trailer's bounce) and 8 lateral ones (tests/test_lateral_dynamics.py), the
+    planar one the same bounce, pitch and hop frequencies (1e-12), both the tables'
+    25 070 kg, the pin load on axle 2."""
     planar, spatial = vehicle_from_database("heavy_truck"), vehicle_from_database("heavy_truck_3d")
-    assert spatial.n_dof == 11
+    assert sum(not label.endswith("_lateral") for label in spatial.dof_labels) == 11
     fp, fs = characteristic_frequencies(planar), characteristic_frequencies(spatial)
     for kind in ("bounce", "pitch", "axle_hop"):
         np.testing.assert_allclose(sorted(fs[kind]), sorted(fp[kind]), rtol=1e-12)

@@ -52,7 +52,9 @@ def _vehicles(args) -> int:
         model = vehicle_from_database(vid, path=args.database)
         f = characteristic_frequencies(model)
         fmt = lambda v: ", ".join(f"{x:.2f}" for x in v) or "-"  # noqa: E731
-        n_axles = model.n_contacts // 2 if model.is_spatial else model.n_contacts  # two wheels an axle
+        n_axles = (
+            model.n_vertical_contacts // 2 if model.is_spatial else model.n_contacts
+        )  # two wheels an axle
         print(
             f"{vid:14s} {n_axles} axles {model.gross_weight / 1e3:7.1f} kN  "
             f"bounce {fmt(f['bounce'])} Hz; pitch {fmt(f['pitch'])} Hz; axle hop {fmt(f['axle_hop'])} Hz"

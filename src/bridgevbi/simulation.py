@@ -153,6 +153,10 @@ class EventSetup:
     contact_lateral : (C,) y of each contact from its lane's centre line [m] (deck axes):
         with two wheel tracks per lane, y ≥ 0 runs on the lane's left track, y < 0 on its
         right one
+    contact_pair : (C,) or None: for a lateral contact (vehicles with lateral DOFs) the
+        vertical contact of its wheel, -1 for a vertical one; None when every contact is
+        vertical.  The lateral contacts run on the last line of ``bridge``
+        (:meth:`~bridgevbi.bridge.modal.ModalBridge.with_lateral_line`) and on a flat road.
     outputs : OutputLines
         The output girders of a grillage or the output lines of off-axis spine stations,
         when there are any
@@ -180,6 +184,7 @@ class EventSetup:
     contact_lane: NDArray[np.int_]
     contact_road: NDArray[np.int64]
     contact_lateral: NDArray[np.float64]
+    contact_pair: NDArray[np.int64] | None = None
     outputs: OutputLines = field(default_factory=OutputLines)
 
 
@@ -250,6 +255,9 @@ def event_setup(sc: Scenario) -> EventSetup:
         # name the entry that asks for the missing lane
         key = "output.lane" if lane_out == n_lanes - 1 else f"vehicles[{lanes.index(n_lanes - 1)}].lane"
         raise ScenarioError(key, exc.message) from None
+    # the deck's lateral modes along its reference line (a spine's; the wheel lines below
+    # keep the vertical ordinates only)
+    deck_lateral = (bridge.lateral_shape, bridge.lateral_slope)
 
     models = [build_vehicle(v, f"vehicles[{i}]", sc.vehicle_database) for i, v in enumerate(vehicles)]
     if method == "moving_force":
@@ -429,6 +437,11 @@ def event_setup(sc: Scenario) -> EventSetup:
                 influence, slopes = grid.girder_line_influence(lines, g)
                 per_girder.append(dataclasses.replace(bridge, influence=influence, influence_slope=slopes))
             girder_bridges = tuple(per_girder)
+    contact_pair = _contact_pairs(models)
+    if contact_pair is not None:
+        # the lateral contacts run on one more line: the deck's lateral displacement
+        bridge = bridge.with_lateral_line(deck_lateral)
+        contact_lane = np.where(contact_pair >= 0, bridge.n_lanes - 1, contact_lane)
     return EventSetup(
         bridge=bridge,
         spans=spans,
@@ -452,10 +465,26 @@ def event_setup(sc: Scenario) -> EventSetup:
         contact_lane=contact_lane,
         contact_road=contact_road,
         contact_lateral=contact_lateral,
+        contact_pair=contact_pair,
         outputs=OutputLines(
             girders, girder_bridges, girder_y, all_girders, station_y, station_line, station_bridges
         ),
     )
+
+
+def _contact_pairs(models: Sequence[VehicleModel]) -> NDArray[np.int64] | None:
+    """Each contact's wheel (:attr:`EventSetup.contact_pair`), None when all are vertical."""
+    if all(m.contact_axis is None for m in models):
+        return None
+    pairs, c0 = [], 0
+    for m in models:
+        nv = m.n_vertical_contacts
+        own = np.full(m.n_contacts, -1, dtype=np.int64)
+        # a vehicle's lateral contacts follow its vertical ones in the same order
+        own[nv:] = c0 + np.arange(m.n_contacts - nv)
+        pairs.append(own)
+        c0 += m.n_contacts
+    return np.concatenate(pairs)
 
 
 def prepare_road(setup: EventSetup, sc: Scenario, rng: np.random.Generator | None = None) -> PreparedEvent:
@@ -498,6 +527,16 @@ def prepare_road(setup: EventSetup, sc: Scenario, rng: np.random.Generator | Non
         )
     bridge.check_stations(stations, output.recovery, default=output.stations is None)
 
+    contact_road = (
+        np.where(setup.contact_lateral < 0.0, setup.n_lanes + setup.contact_road, setup.contact_road)
+        if road.n_tracks == 2
+        else setup.contact_road
+    )
+    elevation = road.elevation
+    if setup.contact_pair is not None:
+        # the lateral contacts on a flat row below the road's (no lateral road profile)
+        elevation = np.vstack([elevation, np.zeros((1, elevation.shape[1]))])
+        contact_road = np.where(setup.contact_pair >= 0, elevation.shape[0] - 1, contact_road)
     problem = Problem(
         time_step=setup.time_step,
         n_steps=int(setup.time.size),
@@ -508,7 +547,7 @@ def prepare_road(setup: EventSetup, sc: Scenario, rng: np.random.Generator | Non
         zeta=np.asarray(bridge.damping_ratio, float),
         road_x0=float(road.x[0]),
         road_dx=float(road.dx),
-        road_elevation=np.ascontiguousarray(road.elevation),
+        road_elevation=np.ascontiguousarray(elevation),
         lane=np.asarray(setup.lanes, dtype=np.int64),
         front_position=setup.front_position,
         front_velocity=setup.front_velocity,
@@ -521,11 +560,8 @@ def prepare_road(setup: EventSetup, sc: Scenario, rng: np.random.Generator | Non
         contact_damping=np.concatenate([m.contact_damping for m in models]),
         static_force=np.concatenate([m.static_contact_force for m in models]),
         contact_line=np.asarray(setup.contact_lane, dtype=np.int64),
-        contact_road=(
-            np.where(setup.contact_lateral < 0.0, setup.n_lanes + setup.contact_road, setup.contact_road)
-            if road.n_tracks == 2
-            else setup.contact_road
-        ),
+        contact_road=contact_road,
+        contact_pair=setup.contact_pair,
     )
     return PreparedEvent(
         sc,
@@ -642,6 +678,51 @@ def steps_not_converged(event: PreparedEvent, result: SolverResult) -> int:
     return stopped
 
 
+#: ``(front_position, direction, contact_offset, con_ptr, contact_lane, static_force)``
+ContactArrays = tuple[FloatArray, FloatArray, FloatArray, NDArray[np.int64], NDArray[np.int_], FloatArray]
+
+
+def vertical_part(event: PreparedEvent, result: SolverResult) -> tuple[SolverResult, ContactArrays]:
+    """The result and the contact arrays of the deck's vertical recovery: the vertical
+    contacts alone (a lateral contact's force loads the deck's lateral modes, which the
+    solve carries in ``q``, and no vertical influence line).
+
+    Returns
+    -------
+    result : SolverResult
+        ``result``, its contact forces those of the vertical contacts (``result`` itself
+        when every contact is vertical).
+    contacts : tuple
+        ``(front_position, direction, contact_offset, con_ptr, contact_lane, static_force)``
+        of the vertical contacts, as :func:`bridgevbi.solve.recovery.deck_responses` takes them.
+    """
+    p = event.problem
+    vertical = p.vertical_contacts
+    if vertical.all():
+        return result, (
+            p.front_position,
+            p.direction,
+            p.contact_offset,
+            p.con_ptr,
+            event.contact_lane,
+            p.static_force,
+        )
+    counts = (
+        np.add.reduceat(vertical.astype(np.int64), p.con_ptr[:-1])
+        if p.con_ptr.size > 1
+        else np.zeros(0, np.int64)
+    )
+    con_ptr = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
+    return dataclasses.replace(result, contact_forces=result.contact_forces.select(vertical)), (
+        p.front_position,
+        p.direction,
+        p.contact_offset[vertical],
+        con_ptr,
+        event.contact_lane[vertical],
+        p.static_force[vertical],
+    )
+
+
 def event_responses(
     event: PreparedEvent, result: SolverResult, static: StaticResponse | None = None
 ) -> tuple[dict[str, Any], StaticResponse, IntArray]:
@@ -665,16 +746,8 @@ def event_responses(
     vehicles_on_deck : ndarray (n_t,) int
         Vehicles with a contact on the deck at each step.
     """
-    p = event.problem
     method = event.scenario.output.recovery
-    contacts = (
-        p.front_position,
-        p.direction,
-        p.contact_offset,
-        p.con_ptr,
-        event.contact_lane,
-        p.static_force,
-    )
+    result, contacts = vertical_part(event, result)
     if event.outputs.station_line is not None:
         # stations off the reference line: each line's stations by its own influence lines
         by_line: tuple[dict[str, Any], StaticResponse, IntArray] = _by_station_line(
@@ -754,11 +827,11 @@ def static_axle_loads(event: PreparedEvent) -> FloatArray:
     """Static contact force W [N] of each vehicle's axles, shape (V, max axles), NaN
     where a vehicle has fewer axles (the Dataset's ``static_axle_load``)."""
     p = event.problem
-    n_ax = max(m.n_contacts for m in event.models)
+    n_ax = max(m.n_vertical_contacts for m in event.models)
     static = np.full((len(event.models), n_ax), np.nan)
-    for i in range(len(event.models)):
-        c0, c1 = p.con_ptr[i], p.con_ptr[i + 1]
-        static[i, : c1 - c0] = p.static_force[c0:c1]
+    for i, m in enumerate(event.models):
+        c0 = int(p.con_ptr[i])
+        static[i, : m.n_vertical_contacts] = p.static_force[c0 : c0 + m.n_vertical_contacts]
     return static
 
 
@@ -801,12 +874,17 @@ def deck_history(
 def to_dataset(event: PreparedEvent, result: SolverResult) -> xr.Dataset:
     """Label a solver result as the documented output Dataset."""
     p = event.problem
-    positions = contact_positions(p.front_position, p.direction, p.contact_offset, p.con_ptr)
+    full_result = result
+    all_positions = contact_positions(p.front_position, p.direction, p.contact_offset, p.con_ptr)
+    vertical = p.vertical_contacts
+    # the deck's vertical responses from the vertical contacts (vertical_part)
+    result, (_, _, _, _, contact_lane, static_force) = vertical_part(event, result)
+    positions = all_positions[:, vertical] if not vertical.all() else all_positions
     method = event.scenario.output.recovery
 
     def recover(bridge: ModalBridge, lane_out: int) -> dict[str, Any]:
         return bridge_responses(
-            bridge, result, event.stations, lane_out, positions, event.contact_lane, p.static_force, method
+            bridge, result, event.stations, lane_out, positions, contact_lane, static_force, method
         )
 
     if event.outputs.station_line is not None:
@@ -818,8 +896,8 @@ def to_dataset(event: PreparedEvent, result: SolverResult) -> xr.Dataset:
                 event.stations[cols],
                 line,
                 positions,
-                event.contact_lane,
-                p.static_force,
+                contact_lane,
+                static_force,
                 method,
             ),
         )
@@ -830,14 +908,19 @@ def to_dataset(event: PreparedEvent, result: SolverResult) -> xr.Dataset:
             [recover(b, g) for g, b in zip(event.outputs.girders, event.outputs.girder_bridges)]
         )
     n_v = len(event.models)
-    n_ax = max(m.n_contacts for m in event.models)
+    n_ax = max(m.n_vertical_contacts for m in event.models)
     n_dof = max([m.n_dof for m in event.models] + [0])
     force = np.full((p.n_steps, n_v, n_ax), np.nan)
     pos = np.full((p.n_steps, n_v, n_ax), np.nan)
-    for i in range(n_v):
-        c0, c1 = p.con_ptr[i], p.con_ptr[i + 1]
-        force[:, i, : c1 - c0] = result.contact_force[:, c0:c1]
-        pos[:, i, : c1 - c0] = positions[:, c0:c1]
+    lateral_force = np.full((p.n_steps, n_v, n_ax), np.nan) if not vertical.all() else None
+    dense = full_result.contact_force
+    for i, m in enumerate(event.models):
+        c0 = int(p.con_ptr[i])
+        nv, nl = m.n_vertical_contacts, m.n_contacts - m.n_vertical_contacts
+        force[:, i, :nv] = dense[:, c0 : c0 + nv]
+        pos[:, i, :nv] = all_positions[:, c0 : c0 + nv]
+        if lateral_force is not None and nl:
+            lateral_force[:, i, :nl] = dense[:, c0 + nv : c0 + nv + nl]
     static = static_axle_loads(event)
     loss = np.any(force <= 0, axis=0)
     airborne = airborne_time(force, p.time_step)
@@ -853,6 +936,22 @@ def to_dataset(event: PreparedEvent, result: SolverResult) -> xr.Dataset:
             _attrs("N", "tyre contact force, compression positive; NaN while the vehicle is not simulated"),
         ),
         "contact_position": (("time", "vehicle", "axle"), pos, _attrs("m", "x of the tyre contact")),
+        **(
+            {}
+            if lateral_force is None
+            else {
+                "lateral_contact_force": (
+                    ("time", "vehicle", "axle"),
+                    lateral_force,
+                    _attrs(
+                        "N",
+                        "lateral tyre force on the wheel, positive towards +y (the deck gets its "
+                        "opposite); 0 while the wheel is in the air; NaN for a vehicle without "
+                        "lateral DOFs or while it is not simulated",
+                    ),
+                )
+            }
+        ),
         "static_axle_load": (("vehicle", "axle"), static, _attrs("N", "static contact force W")),
         "contact_loss": (
             ("vehicle", "axle"),
@@ -911,7 +1010,7 @@ def event_coords(event: PreparedEvent) -> dict[str, tuple[Any, ...]]:
     """The Dataset's coordinates ``{name: (dims, values, attrs)}``: time [s], station [m],
     vehicle, axle and mode."""
     n_v = len(event.models)
-    n_ax = max(m.n_contacts for m in event.models)
+    n_ax = max(m.n_vertical_contacts for m in event.models)
     coords: dict[str, tuple[Any, ...]] = {
         "time": ("time", event.time, {"units": "s"}),
         "station": ("station", event.stations, {"units": "m", "long_name": "x along the deck"}),

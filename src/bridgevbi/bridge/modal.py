@@ -465,6 +465,33 @@ class ModalBridge:
             **cleared,
         )
 
+    def with_lateral_line(self, lateral: tuple[FloatArray | None, FloatArray | None]) -> ModalBridge:
+        """The model with one more line, last, on which a vehicle's lateral contacts run: its
+        ``mode_shape`` and ``mode_slope`` the deck's lateral displacement v_n [kg^-1/2] and
+        dv_n/dx along the reference line, ``lateral = (lateral_shape, lateral_slope)`` of
+        the deck model (a spine's; zero for a deck without lateral modes, which is rigid
+        laterally).  The line has no static influence lines (zeros): the lateral contacts
+        take no part in the vertical recovery (:func:`bridgevbi.simulation.vertical_part`)."""
+        shape, slope = lateral
+        if shape is None or slope is None:
+            shape = slope = np.zeros(self.mode_shape.shape[1:])
+
+        def line(a: FloatArray, extra: FloatArray) -> FloatArray:
+            return np.concatenate([a, np.asarray(extra, float)[None]], axis=0)
+
+        def pad(a: FloatArray | None) -> FloatArray | None:
+            return None if a is None else line(a, np.zeros(a.shape[1:]))
+
+        return dataclasses.replace(
+            self,
+            mode_shape=line(self.mode_shape, shape),
+            mode_slope=line(self.mode_slope, slope),
+            mode_moment=pad(self.mode_moment),
+            influence={k: line(v, np.zeros(v.shape[1:])) for k, v in self.influence.items()},
+            influence_slope={k: line(v, np.zeros(v.shape[1:])) for k, v in self.influence_slope.items()},
+            influence_mode_moment=pad(self.influence_mode_moment),
+        )
+
     def with_damping(self, damping_ratio: ArrayLike, key: str = "bridge.damping_ratio") -> ModalBridge:
         """The model with modal damping ratios ``damping_ratio`` [-] (one, or one per mode)."""
         z = np.atleast_1d(np.asarray(damping_ratio, dtype=float))

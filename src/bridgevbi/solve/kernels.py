@@ -56,6 +56,9 @@ the output histories) through :func:`_setup`.
 #   leaf_vec  extension rows δ_e = row · z of the leaf springs, flattened [-, m/rad]
 #   leaf_ff, leaf_beta   friction force F_f [N] and β [m] of each leaf spring
 #   n_steps   number of time points; store_vehicle whether Z, Zd, Zdd are kept
+#   cpair     (C,) for a lateral contact (a tyre's lateral spring on the deck's lateral
+#             displacement, vehicles.spatial eq. 2) the vertical contact of its wheel, whose
+#             state in the air it shares; -1 for a vertical contact
 #   pw        (C,) where contact c's force at step n is stored: P[pw[c] + n], its
 #             vehicle's window of steps (solve.problem.ContactForces); n_forces len(P)
 # State and work arrays
@@ -185,6 +188,7 @@ class KernelInputs(NamedTuple):
     leaf_vec: FloatArray
     leaf_ff: FloatArray
     leaf_beta: FloatArray
+    cpair: IntArray
     pw: IntArray
     n_forces: int
 
@@ -1253,7 +1257,10 @@ def _coupled_kernel(inp: KernelInputs, modal_solve: int, unilateral: bool) -> Hi
                         pc += Yf[co + (c - c0) * nc + (cp - c0)] * ev[cp]
                     P[pw[c] + n] = pc
                 if unilateral:
+                    cpair = inp.cpair
                     for c in range(c0, c1):
+                        if cpair[c] >= 0:
+                            continue  # a lateral contact: below, with its wheel
                         if air[c]:
                             P[pw[c] + n] = 0.0
                             if eg[c] >= ev[c]:
@@ -1264,6 +1271,18 @@ def _coupled_kernel(inp: KernelInputs, modal_solve: int, unilateral: bool) -> Hi
                             air[c] = True
                             n_air[i] += 1
                             changed = True
+                    # a wheel in the air has no lateral grip either: its lateral contact
+                    # leaves and lands with it
+                    for c in range(c0, c1):
+                        w = cpair[c]
+                        if w < 0:
+                            continue
+                        if air[c] != air[w]:
+                            air[c] = air[w]
+                            n_air[i] += 1 if air[c] else -1
+                            changed = True
+                        if air[c]:
+                            P[pw[c] + n] = 0.0
             if not changed:
                 break
         for m in range(nm):

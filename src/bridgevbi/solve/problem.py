@@ -41,6 +41,9 @@ class Problem:
         line) each contact runs on; None: its vehicle's lane (a planar deck)
     contact_road : (C,) int or None, the row of ``road_elevation`` under each contact;
         None: its vehicle's lane
+    contact_pair : (C,) int or None, for a lateral contact (its rows of ``mode_shape`` the
+        deck's lateral displacement, its road row flat) the vertical contact of its wheel,
+        -1 for a vertical contact; None: every contact vertical
 
     The vehicles' matrices are not stored here: the solvers take the list of
     :class:`~bridgevbi.vehicles.VehicleModel` and flatten the blocks they need.
@@ -69,6 +72,7 @@ class Problem:
     static_force: FloatArray
     contact_line: IntArray | None = None
     contact_road: IntArray | None = None
+    contact_pair: IntArray | None = None
 
     @property
     def n_modes(self) -> int:
@@ -86,6 +90,18 @@ class Problem:
     def line_of_contact(self) -> IntArray:
         """``contact_line``, or each contact's vehicle lane when it is None."""
         return self.contact_lanes() if self.contact_line is None else self.contact_line
+
+    @property
+    def pair_of_contact(self) -> IntArray:
+        """``contact_pair``, or -1 for every contact when it is None (all vertical)."""
+        if self.contact_pair is None:
+            return np.full(self.contact_offset.size, -1, dtype=np.int64)
+        return np.asarray(self.contact_pair, dtype=np.int64)
+
+    @property
+    def vertical_contacts(self) -> BoolArray:
+        """(C,) whether each contact is vertical (a tyre on the road; not a lateral one)."""
+        return self.pair_of_contact < 0
 
     @property
     def road_of_contact(self) -> IntArray:
@@ -159,6 +175,16 @@ class ContactForces:
         ends = self.start + self.count
         steps: IntArray = cumulative[ends] - cumulative[self.start]
         return steps
+
+    def select(self, keep: BoolArray) -> ContactForces:
+        """The contacts where ``keep`` (C,) is true, in their order."""
+        idx = np.flatnonzero(keep)
+        count = self.count[idx]
+        parts = [self.values[self.start[c] : self.start[c] + self.count[c]] for c in idx]
+        values = np.concatenate(parts) if parts else np.zeros(0)
+        return ContactForces(
+            values, (np.cumsum(count) - count).astype(np.int64), self.first[idx], count, self.n_steps
+        )
 
     def same_windows(self, other: ContactForces) -> bool:
         """Whether ``other`` has the same windows, finite at the same steps."""

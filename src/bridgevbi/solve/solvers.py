@@ -214,6 +214,7 @@ def kernel_inputs(
         leaf_vec=k(leaf_vec),
         leaf_ff=k(leaf_ff),
         leaf_beta=k(leaf_beta),
+        cpair=k(problem.pair_of_contact),
         pw=k(start - first),
         n_forces=int(count.sum()),
     )

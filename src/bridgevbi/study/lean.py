@@ -45,6 +45,7 @@ from bridgevbi.simulation import (
     solve,
     static_axle_loads,
     steps_not_converged,
+    vertical_part,
 )
 from bridgevbi.solve.problem import SolverResult
 from bridgevbi.solve.recovery import StaticResponse
@@ -193,6 +194,7 @@ def sample_summary(sample: SolvedSample, metadata: dict | None = None) -> tuple[
     ev, res, resp = sample.event, sample.result, sample.responses
     p = ev.problem
     on_deck = sample.vehicles_on_deck
+    tyres = vertical_part(ev, res)[0].contact_forces  # the tyres on the road
     return summary_from_responses(
         resp["displacement"],
         resp["static_displacement"],
@@ -200,11 +202,9 @@ def sample_summary(sample: SolvedSample, metadata: dict | None = None) -> tuple[
         resp["static_bending_moment"],
         sample.daf["displacement"],
         sample.daf["bending_moment"],
-        contact_loss=bool(np.any(res.contact_forces.values <= 0)),
+        contact_loss=bool(np.any(tyres.values <= 0)),
         # airborne_time(contact_force, Δt) without the (n_t, C) form: steps × Δt per contact
-        max_airborne_time=float(
-            np.max(res.contact_forces.airborne_steps() * float(p.time_step), initial=0.0)
-        ),
+        max_airborne_time=float(np.max(tyres.airborne_steps() * float(p.time_step), initial=0.0)),
         n_vehicles=len(ev.models),
         max_vehicles_on_deck=int(on_deck.max()) if on_deck.size else 0,
         total_weight=np.nansum(static_axle_loads(ev)),

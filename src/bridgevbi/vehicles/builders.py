@@ -345,10 +345,22 @@ def _sides(params: Mapping[str, Any], name: str, n: int, key: str) -> tuple[Floa
     return 0.5 * total, 0.5 * total
 
 
+#: Per-axle lateral springs and dampers of a spatial vehicle (:mod:`bridgevbi.vehicles.spatial`
+#: eq. 2), per axle or per side like :data:`_SIDED_KEYS`; without ``lateral_tyre_stiffness``
+#: the vehicle has no lateral DOFs.
+_LATERAL_KEYS = (
+    "lateral_suspension_stiffness",
+    "lateral_suspension_damping",
+    "lateral_tyre_stiffness",
+    "lateral_tyre_damping",
+)
+
 #: Per-axle keys of the spatial builders beyond the planar ones.
-_SPATIAL_AXLE_KEYS = {"track_width", "axle_roll_inertia", "suspension_spacing"} | {
-    f"{k}_{side}" for k in _SIDED_KEYS for side in ("left", "right")
-}
+_SPATIAL_AXLE_KEYS = (
+    {"track_width", "axle_roll_inertia", "suspension_spacing", "lateral_spring_height"}
+    | {f"{k}_{side}" for k in _SIDED_KEYS for side in ("left", "right")}
+    | {f"{k}{side}" for k in _LATERAL_KEYS for side in ("", "_left", "_right")}
+)
 
 
 def _spatial_axles(
@@ -371,6 +383,15 @@ def _spatial_axles(
         else masses * (track / 2) ** 2
     )
     values = {k: _sides(params, k, n, key) for k in _SIDED_KEYS}
+    lateral = any(f"lateral_tyre_stiffness{side}" in params for side in ("", "_left", "_right"))
+    stray = [k for k in params if k.startswith("lateral_") and k != "lateral_spring_height"]
+    if stray and not lateral:
+        raise ScenarioError(
+            f"{key}.{stray[0]}",
+            "given without lateral_tyre_stiffness: a vehicle has lateral DOFs only with lateral tyres",
+        )
+    for k in _LATERAL_KEYS:
+        values[k] = _sides(params, k, n, key) if lateral else (np.zeros(n), np.zeros(n))
     friction = values["leaf_friction_force"]
     if np.any(friction[0] > 0) or np.any(friction[1] > 0):
         beta = _per_axle(params, "leaf_beta", n, key)
@@ -384,7 +405,9 @@ def _spatial_axles(
         beta = np.zeros(n)
 
     def side(i: int, s: int) -> Side:
-        return Side(**{k: float(values[k][s][i]) for k in _SIDED_KEYS}, leaf_beta=float(beta[i]))
+        return Side(
+            **{k: float(values[k][s][i]) for k in (*_SIDED_KEYS, *_LATERAL_KEYS)}, leaf_beta=float(beta[i])
+        )
 
     return [
         SpatialAxle(
@@ -421,7 +444,13 @@ def rigid_truck_3d(
     * per side, where the sides differ: ``suspension_stiffness_left`` and
       ``suspension_stiffness_right`` (and likewise ``suspension_damping``,
       ``tyre_stiffness``, ``tyre_damping``), one value per axle each, instead of the
-      per-axle value.
+      per-axle value;
+    * lateral DOFs (the body's and each wheel's lateral motion,
+      :mod:`bridgevbi.vehicles.spatial` eq. 2), optional: ``lateral_tyre_stiffness`` and
+      ``lateral_suspension_stiffness`` [N/m], ``lateral_tyre_damping`` and
+      ``lateral_suspension_damping`` [N s/m], per axle (both sides, shared equally) or
+      per side (``_left``/``_right``), and ``lateral_spring_height`` [m] of the upper
+      lateral springs above the body's roll axis (default 0: no roll–lateral coupling).
     """
     spatial_keys = {"roll_inertia", "roll_radius_of_gyration"}
     check_keys(
@@ -442,12 +471,24 @@ def rigid_truck_3d(
     axles = _spatial_axles(params, x, [0] * x.size, masses, key)
     return assemble_spatial_vehicle(
         name,
-        [SpatialBody(body_mass, inertia, roll, x_cg)],
+        [SpatialBody(body_mass, inertia, roll, x_cg, lateral_spring_height=_spring_height(params, key))],
         axles,
         static,
         key,
         groups=_axle_groups(params, x.size, key),
     )
+
+
+def _spring_height(params: Mapping[str, Any], key: str) -> float:
+    """``lateral_spring_height`` [m] (default 0), only with lateral DOFs."""
+    if "lateral_spring_height" not in params:
+        return 0.0
+    if not any(f"lateral_tyre_stiffness{side}" in params for side in ("", "_left", "_right")):
+        raise ScenarioError(
+            f"{key}.lateral_spring_height",
+            "given without lateral_tyre_stiffness: the vehicle has no lateral DOFs",
+        )
+    return number_field(params, "lateral_spring_height", key, "m")
 
 
 def _axles(
@@ -612,8 +653,10 @@ def tractor_semitrailer_3d(
     Parameters: those of :func:`tractor_semitrailer`, plus ``track_width`` [m] (one, or one
     per axle), ``tractor_roll_inertia`` and ``trailer_roll_inertia`` [kg m²] (or
     ``tractor_roll_radius_of_gyration``, ``trailer_roll_radius_of_gyration`` [m]), and the
-    optional ``axle_roll_inertia``, ``suspension_spacing`` and per-side
-    ``<quantity>_left``/``_right`` lists of :func:`rigid_truck_3d`.
+    optional ``axle_roll_inertia``, ``suspension_spacing``, per-side
+    ``<quantity>_left``/``_right`` lists and lateral keys of :func:`rigid_truck_3d`
+    (``lateral_spring_height`` for both bodies; the fifth wheel couples them vertically
+    only, as Zhou & Chen's 19 DOFs).
     """
     spatial_keys = {
         "track_width",
@@ -631,6 +674,7 @@ def tractor_semitrailer_3d(
             _inertia(params, "tractor", "roll", t.tractor_mass, key),
             t.tractor_x,
             "tractor",
+            _spring_height(params, key),
         ),
         SpatialBody(
             t.trailer_mass,
@@ -638,6 +682,7 @@ def tractor_semitrailer_3d(
             _inertia(params, "trailer", "roll", t.trailer_mass, key),
             t.trailer_x,
             "trailer",
+            _spring_height(params, key),
         ),
     ]
     axles = _spatial_axles(params, t.x, t.body_of_axle, t.masses, key)

@@ -72,6 +72,11 @@ class VehicleModel:
         None: no leaf springs.
     leaf_friction_force, leaf_beta : ndarray (n_leaves,) or None
         Each leaf spring's friction force F_f [N] (half the band) and β [m].
+    contact_axis : ndarray (n_contacts,) int or None
+        0 for a vertical contact (a tyre on the road), 1 for a lateral one (a tyre's lateral
+        spring on the deck's lateral displacement, :mod:`bridgevbi.vehicles.spatial` eq. 2),
+        whose wheel is vertical contact c − n_vertical (the lateral contacts follow the
+        vertical ones in the same order); None: every contact vertical.
     """
 
     name: str
@@ -91,6 +96,12 @@ class VehicleModel:
     leaf_connectivity: FloatArray | None = None
     leaf_friction_force: FloatArray | None = None
     leaf_beta: FloatArray | None = None
+    contact_axis: NDArray[np.int64] | None = None
+
+    @property
+    def n_vertical_contacts(self) -> int:
+        """Number of vertical contacts (the tyres on the road), the first contacts."""
+        return self.n_contacts if self.contact_axis is None else int(np.count_nonzero(self.contact_axis == 0))
 
     @property
     def n_leaves(self) -> int:
@@ -117,8 +128,8 @@ class VehicleModel:
 
     @property
     def gross_weight(self) -> float:
-        """Sum of the static contact forces [N]."""
-        return float(self.static_contact_force.sum())
+        """Sum of the vertical static contact forces [N]."""
+        return float(self.static_contact_force[: self.n_vertical_contacts].sum())
 
     def natural_frequencies(self) -> tuple[FloatArray, FloatArray]:
         """Undamped natural frequencies [Hz] on a rigid road, with mode shapes.
@@ -146,10 +157,13 @@ def characteristic_frequencies(model: VehicleModel) -> dict[str, list[Any]]:
     Returns
     -------
     dict
-        ``{"bounce": [...], "pitch": [...], "axle_hop": [...], "roll": [...], "modes": [(f, kind), ...]}``
+        ``{"bounce": [...], "pitch": [...], "axle_hop": [...], "roll": [...], "lateral": [...],
+        "modes": [(f, kind), ...]}``
     """
     freq, vec = model.natural_frequencies()
-    out: dict[str, list[Any]] = {"bounce": [], "pitch": [], "axle_hop": [], "roll": [], "modes": []}
+    kinds_all = ("bounce", "pitch", "axle_hop", "roll", "lateral")
+    out: dict[str, list[Any]] = {k: [] for k in kinds_all}
+    out["modes"] = []
     labels: tuple[str, ...] | None
     if model.physical_mass is not None:
         labels, mass, T = model.physical_labels, model.physical_mass, model.transformation
@@ -159,6 +173,8 @@ def characteristic_frequencies(model: VehicleModel) -> dict[str, list[Any]]:
         labels, mass, T = model.dof_labels, np.diag(model.mass), np.eye(model.n_dof)
 
     def kind(label: str) -> str:
+        if label.endswith("_lateral"):
+            return "lateral"
         if "roll" in label:
             return "roll"
         if "bogie" in label:  # a bogie's hop and pitch: its axles hopping together or in turn
@@ -172,7 +188,7 @@ def characteristic_frequencies(model: VehicleModel) -> dict[str, list[Any]]:
     kinds = np.array([kind(lab) for lab in labels])
     for f, phi in zip(freq, vec.T):
         energy = mass * (T @ phi) ** 2
-        share = {k: energy[kinds == k].sum() for k in ("bounce", "pitch", "axle_hop", "roll")}
+        share = {k: energy[kinds == k].sum() for k in kinds_all}
         k = max(share, key=share.__getitem__)
         out["modes"].append((float(f), k))
         out[k].append(float(f))
@@ -180,18 +196,19 @@ def characteristic_frequencies(model: VehicleModel) -> dict[str, list[Any]]:
 
 
 def as_moving_forces(model: VehicleModel) -> VehicleModel:
-    """The same axles as constant forces W_c (the ``moving_force`` solver method)."""
-    n = model.n_contacts
+    """The same axles as constant forces W_c (the ``moving_force`` solver method): the
+    vertical contacts alone, a lateral tyre's force being no load without the vehicle."""
+    n = model.n_vertical_contacts
     return VehicleModel(
         name=model.name,
         dof_labels=(),
         mass=np.zeros((0, 0)),
         damping=np.zeros((0, 0)),
         stiffness=np.zeros((0, 0)),
-        contact_offset=model.contact_offset,
+        contact_offset=model.contact_offset[:n],
         contact_attachment=np.zeros((n, 0)),
         contact_stiffness=np.zeros(n),
         contact_damping=np.zeros(n),
-        static_contact_force=model.static_contact_force,
-        contact_lateral=model.contact_lateral,
+        static_contact_force=model.static_contact_force[:n],
+        contact_lateral=None if model.contact_lateral is None else model.contact_lateral[:n],
     )

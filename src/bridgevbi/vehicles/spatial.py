@@ -17,10 +17,27 @@ equations of motion and contact force (:mod:`bridgevbi.vehicles.model`, eq. 1–
 
 These are the vertical DOFs of the spatial vehicles of the source papers: 3 + 2 n_axles
 (an axle's hop and roll are its two wheels' vertical motions, as in Nassif & Liu 2004's
-vertical-and-twist axle sets).  TVDUM's 4 n_z + 4 DOFs (Li et al. 2018) add the body's
-lateral motion and each of the 2 n_z wheels' lateral motion, and Zhou & Chen (2014) lateral
-DOFs of the bodies and axles; those come with lateral tyre forces and lateral deck modes,
-for wind and earthquake (the lateral shapes of :class:`bridgevbi.bridge.modal.ModalBridge`).
+vertical-and-twist axle sets).
+
+Lateral DOFs (when every side has a lateral tyre stiffness): each body's lateral
+displacement Y_b and each wheel's Y_{a,s}, positive to the vehicle's left, as TVDUM's
+4 n_z + 4 DOFs of a body (Li et al. 2018: body bounce, pitch, lateral and roll, each wheel
+vertical and lateral; no yaw) and Zhou & Chen's (2014) 8 lateral DOFs of their 19-DOF
+tractor–trailer (no yaw either).  On each side of each axle an upper lateral spring–damper
+joins the body, at the height h above its roll axis where the springs act, to the wheel,
+
+    δ_upper = Y_b − h φ_b − Y_{a,s}                                               (2)
+
+(a point at height h of a body rolling by φ moves by −h φ laterally), and a lower one, the
+tyre's lateral stiffness, joins the wheel to the deck: a *lateral contact*
+(``contact_axis`` 1), P = k (v − Y_{a,s}) + c (v̇ − Ẏ_{a,s}), v the deck's lateral
+displacement under the wheel, positive when the deck pulls the wheel to +y; the deck gets
+−P.  It is the vertical contact law (:mod:`bridgevbi.vehicles.model`, eq. 2) with no
+preload and no road, on the deck's lateral mode shapes, and it carries no force while its
+wheel is in the air.  With h = 0 (the papers give no heights) the lateral DOFs are not
+coupled to the vertical ones, and only the deck's lateral motion or loads acting laterally
+(wind, earthquake) move them; with h ≠ 0 roll drives them.  The fifth wheel couples the two
+bodies vertically only, which keeps Zhou & Chen's count of 19.
 
 The planar model is its symmetric limit: with equal sides, on a road whose two wheel
 tracks have the same profile and a deck that does not twist, roll is never excited and
@@ -59,6 +76,8 @@ class SpatialBody:
     roll_inertia: float
     x: float
     name: str = "body"
+    #: height h [m] above the body's roll axis at which its upper lateral springs act (eq. 2)
+    lateral_spring_height: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -72,6 +91,12 @@ class Side:
     #: a multi-leaf spring's friction force F_f [N] and β [m]; 0: a linear spring
     leaf_friction_force: float = 0.0
     leaf_beta: float = 0.0
+    #: lateral suspension (upper) and tyre (lower) stiffness [N/m] and damping [N s/m],
+    #: eq. (2); a lateral tyre stiffness of 0 on every side: no lateral DOFs
+    lateral_suspension_stiffness: float = 0.0
+    lateral_suspension_damping: float = 0.0
+    lateral_tyre_stiffness: float = 0.0
+    lateral_tyre_damping: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -212,6 +237,49 @@ def assemble_spatial_vehicle(
     kc, cc = np.array(kt, float), np.array(ct, float)
     K += A.T @ (kc[:, None] * A)
     C += A.T @ (cc[:, None] * A)
+    n_vertical = A.shape[0]
+    lateral_dofs = _lateral_dofs(bodies, axles, key)
+    if lateral_dofs:
+        # the lateral DOFs after the vertical ones, the lateral contacts after the vertical
+        # ones: a vehicle's vertical part is numbered as without them
+        body_lateral, wheel_lateral = {}, {}
+        for b, body in enumerate(bodies):
+            body_lateral[b] = len(labels)
+            labels.append(f"{body.name}_lateral")
+            masses.append(body.mass)
+        for i, a in enumerate(axles):
+            for which in ("left", "right"):
+                wheel_lateral[i, which] = len(labels)
+                labels.append(f"axle_{i + 1}_{which}_lateral")
+                masses.append(a.mass / 2)  # each wheel carries half its axle laterally
+        n_all = len(labels)
+        K, C = _grow(K, n_all), _grow(C, n_all)
+        A = np.hstack([A, np.zeros((A.shape[0], n_all - n))])
+        leaf_rows = [np.concatenate([r, np.zeros(n_all - n)]) for r in leaf_rows]
+        n = n_all
+        rows, k_lat, c_lat = [], [], []
+        for i, a in enumerate(axles):
+            for s, which in ((1.0, "left"), (-1.0, "right")):
+                side = getattr(a, which)
+                d = np.zeros(n)  # eq. (2)
+                d[body_lateral[a.body]] = 1.0
+                d[3 * a.body + 2] = -bodies[a.body].lateral_spring_height
+                d[wheel_lateral[i, which]] -= 1.0
+                K += side.lateral_suspension_stiffness * np.outer(d, d)
+                C += side.lateral_suspension_damping * np.outer(d, d)
+                row = np.zeros(n)
+                row[wheel_lateral[i, which]] = 1.0
+                rows.append(row)
+                k_lat.append(side.lateral_tyre_stiffness)
+                c_lat.append(side.lateral_tyre_damping)
+                lateral.append(s * a.track_width / 2)
+                offsets.append(a.x)
+        A_lat = np.array(rows)
+        kl, cl = np.array(k_lat, float), np.array(c_lat, float)
+        K += A_lat.T @ (kl[:, None] * A_lat)
+        C += A_lat.T @ (cl[:, None] * A_lat)
+        A = np.vstack([A, A_lat])
+        kc, cc = np.concatenate([kc, kl]), np.concatenate([cc, cl])
 
     if len(bodies) == 2:
         if kingpin is None:
@@ -234,7 +302,21 @@ def assemble_spatial_vehicle(
         if i in group_of:  # the axle's weight about its bogie's pivot
             gravity[hop[i] + 1] -= GRAVITY * a.mass * (a.x - pivots[group_of[i]])
     weight = GRAVITY * (sum(b.mass for b in bodies) + sum(a.mass for a in axles))
-    W = static_contact_forces(K, A, kc, T, gravity, static_axle_loads, 2, key, weight)
+    W = static_contact_forces(
+        K, A[:n_vertical], kc[:n_vertical], T, gravity, static_axle_loads, 2, key, weight
+    )
+    axis = None
+    if lateral_dofs:
+        # a lateral tyre's preload: its force at the static equilibrium (none when the
+        # preloads realise given axle loads, or when nothing couples roll to the lateral DOFs)
+        lat = slice(n_vertical, None)
+        W_lat = (
+            -kc[lat] * (A[lat] @ np.linalg.solve(K, T.T @ gravity))
+            if static_axle_loads is None
+            else np.zeros(A.shape[0] - n_vertical)
+        ) + 0.0  # no −0.0
+        W = np.concatenate([W, W_lat])
+        axis = np.concatenate([np.zeros(n_vertical, np.int64), np.ones(A.shape[0] - n_vertical, np.int64)])
     leaf, friction, beta = leaf_springs(
         leaf_rows, [s.leaf_friction_force for s in sides], [s.leaf_beta for s in sides], T
     )
@@ -256,4 +338,38 @@ def assemble_spatial_vehicle(
         leaf_connectivity=leaf,
         leaf_friction_force=friction,
         leaf_beta=beta,
+        contact_axis=axis,
     )
+
+
+def _lateral_dofs(bodies: Sequence[SpatialBody], axles: Sequence[SpatialAxle], key: str) -> bool:
+    """Whether the vehicle has lateral DOFs: every side of every axle a lateral tyre and
+    suspension stiffness > 0 (and damping ≥ 0), or none a lateral tyre stiffness."""
+    sides = [(i, which, getattr(a, which)) for i, a in enumerate(axles) for which in ("left", "right")]
+    given = [sd.lateral_tyre_stiffness > 0 for _, _, sd in sides]
+    if not any(given):
+        return False
+    for i, which, sd in sides:
+        for name in ("lateral_tyre_stiffness", "lateral_suspension_stiffness"):
+            if not getattr(sd, name) > 0:
+                raise ScenarioError(
+                    f"{key}.{name}",
+                    f"axle {i + 1}, {which} side: expected a positive stiffness [N/m] (a vehicle with "
+                    "lateral DOFs needs lateral tyre and suspension springs on every side)",
+                )
+        for name in ("lateral_tyre_damping", "lateral_suspension_damping"):
+            if not getattr(sd, name) >= 0:
+                raise ScenarioError(
+                    f"{key}.{name}", f"axle {i + 1}, {which} side: expected damping ≥ 0 [N s/m]"
+                )
+    for b in bodies:
+        if not np.isfinite(b.lateral_spring_height):
+            raise ScenarioError(f"{key}.lateral_spring_height", "expected a height [m]")
+    return True
+
+
+def _grow(matrix: FloatArray, n: int) -> FloatArray:
+    """``matrix`` in the top-left corner of an n × n zero matrix."""
+    out = np.zeros((n, n))
+    out[: matrix.shape[0], : matrix.shape[1]] = matrix
+    return out

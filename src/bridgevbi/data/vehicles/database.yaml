@@ -699,6 +699,10 @@ vehicles:
       pitch_inertia: 1500.0   # [kg m^2]
       roll_inertia: 450.0   # [kg m^2]
       track_width: 1.6   # [m] 2 x 0.8 m (ZC14 Table 5)
+      lateral_suspension_stiffness: [163100.0, 163100.0]   # [N/m] per axle (2 x 81 550)
+      lateral_suspension_damping: [1455.0, 1455.0]   # [N s/m] per axle (2 x 727.5)
+      lateral_tyre_stiffness: [117000.0, 117000.0]   # [N/m] per axle (2 x 58 500)
+      lateral_tyre_damping: [1455.0, 1455.0]   # [N s/m] per axle (2 x 727.5)
     sources:
       tare_weight: >-
         Assumption: kerb mass of a mid-size saloon 1.2-1.4 t plus a 75 kg driver, taken as 1.3 t.
@@ -725,6 +729,18 @@ vehicles:
         Zhou & Chen (2014) Table 4, light car: pitching moment of inertia of the body 1500 kg m^2.
       roll_inertia: >-
         Zhou & Chen (2014) Table 4, light car: rolling moment of inertia of the body 450.0 kg m^2.
+      lateral_suspension_stiffness: >-
+        Zhou & Chen (2014) Table 4, light car: upper lateral spring 81 550 N/m per wheel, 2 per axle.
+      lateral_suspension_damping: >-
+        Zhou & Chen (2014) Table 4, light car: upper vertical/lateral damping 727.5 N s/m per wheel (one
+        value for both directions), 2 per axle.
+      lateral_tyre_stiffness: >-
+        Zhou & Chen (2014) Table 4, light car: lower lateral spring 58 500 N/m per wheel, 2 per axle. With
+        the body's lateral DOF and each wheel's, the car has ZC's 12 DOFs (7 vertical, 5 lateral); ZC give
+        no heights, so the lateral springs act at the roll axis (lateral_spring_height 0).
+      lateral_tyre_damping: >-
+        Zhou & Chen (2014) Table 4, light car: lower vertical/lateral damping 727.5 N s/m per wheel, 2 per
+        axle.
       track_width: >-
         Zhou & Chen (2014) Table 5, light car: W1 = 0.8 m from the body's centre line to
         each wheel (W2 not printed, taken equal: a symmetric vehicle), so a 1.6 m track. Axle roll inertia:
@@ -751,6 +767,10 @@ vehicles:
       pitch_inertia: 13274.0   # [kg m^2]
       roll_inertia: 2403.0   # [kg m^2]
       track_width: 1.8   # [m] 2 x 0.9 m (ZC14 Table 5)
+      lateral_suspension_stiffness: [187500.0, 187500.0]   # [N/m] per axle (2 x 93 750)
+      lateral_suspension_damping: [5000.0, 5000.0]   # [N s/m] per axle (2 x 2500)
+      lateral_tyre_stiffness: [325000.0, 325000.0]   # [N/m] per axle (2 x 162 500)
+      lateral_tyre_damping: [2000.0, 2000.0]   # [N s/m] per axle (2 x 1000)
     sources:
       tare_weight: >-
         Assumption: kerb mass of a 3.5-5 t panel van or light truck (typically 2.0-2.8 t) plus driver, 2.5 t.
@@ -777,6 +797,18 @@ vehicles:
         Zhou & Chen (2014) Table 4, light truck: pitching moment of inertia of the body 13 274 kg m^2.
       roll_inertia: >-
         Zhou & Chen (2014) Table 4, light truck: rolling moment of inertia of the body 2403.0 kg m^2.
+      lateral_suspension_stiffness: >-
+        Zhou & Chen (2014) Table 4, light truck: upper lateral spring 93 750 N/m per wheel, 2 per axle.
+      lateral_suspension_damping: >-
+        Zhou & Chen (2014) Table 4, light truck: upper vertical/lateral damping 2500 N s/m per wheel (one
+        value for both directions), 2 per axle.
+      lateral_tyre_stiffness: >-
+        Zhou & Chen (2014) Table 4, light truck: lower lateral spring 162 500 N/m per wheel, 2 per axle.
+        With the body's lateral DOF and each wheel's, ZC's 12 DOFs (7 vertical, 5 lateral); ZC give no
+        heights, so the lateral springs act at the roll axis (lateral_spring_height 0).
+      lateral_tyre_damping: >-
+        Zhou & Chen (2014) Table 4, light truck: lower vertical/lateral damping 1000 N s/m per wheel, 2 per
+        axle.
       track_width: >-
         Zhou & Chen (2014) Table 5, light truck: W1 = 0.9 m from the body's centre line to
         each wheel (W2 not printed, taken equal: a symmetric vehicle), so a 1.8 m track. Axle roll inertia:
@@ -870,6 +902,10 @@ vehicles:
       tractor_roll_inertia: 6300.0   # [kg m^2]
       trailer_roll_inertia: 25447.0   # [kg m^2]
       track_width: 2.2   # [m] 2 x 1.10 m (ZC14 Table 5)
+      lateral_suspension_stiffness: [420000.0, 3705000.0, 6345000.0]   # [N/m] per axle (2 x upper lateral)
+      lateral_suspension_damping: [10000.0, 60000.0, 80000.0]   # [N s/m] per axle (2 x upper)
+      lateral_tyre_stiffness: [1154000.0, 2494000.0, 3066000.0]   # [N/m] per axle (2 x lower lateral)
+      lateral_tyre_damping: [2400.0, 7800.0, 8600.0]   # [N s/m] per axle (2 x lower)
     sources:
       tare_weight: >-
         Assumption: kerb mass of a two-axle tractor with a single-axle semitrailer, about 12 t (as M4).
@@ -911,6 +947,21 @@ vehicles:
         Zhou & Chen (2014) Table 4, heavy truck: rolling moment of inertia of rigid body 1, 6300 kg m^2.
       trailer_roll_inertia: >-
         Zhou & Chen (2014) Table 4, heavy truck: rolling moment of inertia of rigid body 2, 25447 kg m^2.
+      lateral_suspension_stiffness: >-
+        Zhou & Chen (2014) Table 4, heavy truck: upper lateral springs 210 000, 1 852 500 and 3 172 500 N/m
+        per wheel on axles 1-3, 2 per axle.
+      lateral_suspension_damping: >-
+        Zhou & Chen (2014) Table 4, heavy truck: upper vertical/lateral damping 5000, 30 000 and 40 000
+        N s/m per wheel (one value for both directions), 2 per axle.
+      lateral_tyre_stiffness: >-
+        Zhou & Chen (2014) Table 4, heavy truck: lower lateral springs 577 000, 1 247 000 and 1 533 000 N/m
+        per wheel, 2 per axle. With both bodies' lateral DOFs and each wheel's, ZC's 19 DOFs (11 vertical,
+        8 lateral: the fifth wheel couples the bodies vertically only); ZC give no heights, so the lateral
+        springs act at the roll axes (lateral_spring_height 0).
+      lateral_tyre_damping: >-
+        Zhou & Chen (2014) Table 4, heavy truck: lower vertical/lateral damping 1200, 3900 and 4300 N s/m
+        per wheel (axle 3's cell is lost in the text; its vertical value, as for the other axles), 2 per
+        axle.
       track_width: >-
         Zhou & Chen (2014) Table 5, heavy truck: W1 = W2 = 1.10 m from the centre line to the left and the
         right axle blocks, so a 2.2 m track on every axle (the table gives no width for body 2's axle; taken

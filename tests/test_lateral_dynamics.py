@@ -1,0 +1,276 @@
+"""Lateral DOFs of spatial vehicles and lateral tyre forces on the deck's lateral modes
+(bridgevbi.vehicles.spatial eq. 2), against independent references:
+
+- without lateral deck modes and without roll–lateral coupling the lateral DOFs change
+  nothing vertical (the vertical answer to round-off, lateral forces exactly zero);
+- the lateral frequencies of a truck on rigid ground against their closed forms;
+- a truck whose roll drives its lateral springs, crossing a spine deck with vertical,
+  torsional and lateral modes over a bump on one wheel track, against the coupled equations
+  integrated by scipy's solve_ivp (DOP853);
+- a wheel in the air has no lateral force either;
+- bad lateral keys name the key.
+"""
+
+import numpy as np
+import pytest
+from references import vehicle_on_modal_deck
+
+import bridgevbi
+from bridgevbi.errors import ScenarioError
+from bridgevbi.simulation import prepare
+from bridgevbi.vehicles.builders import rigid_truck_3d
+from bridgevbi.vehicles.model import characteristic_frequencies
+
+#: A two-axle truck (values of the order of the database's M2).
+TRUCK = {
+    "axle_offsets": [2.0, -2.0],
+    "body_mass": 8000.0,
+    "axle_masses": [600.0, 800.0],
+    "pitch_inertia": 20000.0,
+    "suspension_stiffness": [4e5, 8e5],
+    "suspension_damping": [1e4, 2e4],
+    "tyre_stiffness": [1.6e6, 3.2e6],
+    "tyre_damping": [1e3, 1e3],
+    "track_width": 2.0,
+    "roll_inertia": 5000.0,
+}
+#: Its lateral springs and dampers (per axle, both sides together, as Zhou & Chen's ratios:
+#: upper lateral 0.75 × upper vertical, lower lateral 1/3 of the tyre's vertical stiffness).
+LATERAL = {
+    "lateral_suspension_stiffness": [3e5, 6e5],
+    "lateral_suspension_damping": 2000.0,
+    "lateral_tyre_stiffness": [5.3e5, 1.07e6],
+    "lateral_tyre_damping": 500.0,
+}
+BEAM = {
+    "spans": [20.0, 25.0],
+    "flexural_rigidity": 5e9,
+    "mass_per_length": 1e4,
+    "modes": 6,
+    "damping_ratio": 0.02,
+}
+#: A 30 m spine with vertical, torsional and lateral modes, soft laterally (first lateral
+#: mode 0.87 Hz, first vertical 2.25 Hz, first torsional 4.56 Hz).
+SPINE = {
+    "spans": [30.0],
+    "flexural_rigidity": 2e10,
+    "mass_per_length": 1.2e4,
+    "torsional_rigidity": 3e9,
+    "polar_mass_moment": 4e4,
+    "lateral_flexural_rigidity": 3e9,
+    "modes": 9,
+    "damping_ratio": 0.02,
+}
+SPEED, START = 15.0, -12.0
+BUMP = {"at": 9.0, "length": 3.0, "height": 0.02}
+
+
+def scenario(params, bridge=BEAM, roughness=None, contact="unilateral", dt=0.005, duration=None, features=()):
+    road = {"approach_length": 14.0, "grid_spacing": 0.002}
+    if roughness is not None:
+        road["roughness"] = roughness
+    if features:
+        road["track_spacing"] = 2.0
+        road["features"] = list(features)
+    solver = {"time_step": dt, "contact": contact}
+    if duration is not None:
+        solver["duration"] = duration
+    return {
+        "bridge": bridge,
+        "vehicles": [{"model": "rigid_truck_3d", "parameters": params, "speed": SPEED, "position": START}],
+        "road": road,
+        "solver": solver,
+        "output": {"vehicle_response": True},
+    }
+
+
+def test_lateral_dofs_without_lateral_deck_modes_leave_the_vertical_answer():
+    """On a beam (no lateral modes) and h = 0, rough enough that wheels fly: the vertical
+    responses, tyre forces and airborne times of the truck with lateral DOFs are those of the
+    truck without them to 1e-9 of their peaks (round-off of the larger solves), and every
+    lateral force is exactly zero."""
+    plain = bridgevbi.simulate(scenario(TRUCK, roughness="E"), rng=np.random.default_rng(3))
+    lateral = bridgevbi.simulate(scenario({**TRUCK, **LATERAL}, roughness="E"), rng=np.random.default_rng(3))
+    assert float(plain.airborne_time.max()) > 0.1
+    for name in ("displacement", "bending_moment", "contact_force"):
+        a, b = plain[name].values, lateral[name].values
+        assert np.nanmax(np.abs(a - b)) <= 1e-9 * np.nanmax(np.abs(a)), name
+    np.testing.assert_array_equal(plain.airborne_time.values, lateral.airborne_time.values)
+    forces = lateral.lateral_contact_force.values
+    assert np.all(forces[np.isfinite(forces)] == 0.0)
+    assert "lateral_contact_force" not in plain
+
+
+def test_lateral_frequencies_of_a_truck_on_rigid_ground_closed_form():
+    """Two equal axles, h = 0: the lateral DOFs are a body on four upper springs k_u to four
+    wheels of mass m_w on four tyres k_l.  In phase, the wheels and the body make a 2-DOF
+    chain (m_b; 4 m_w; 4 k_u, 4 k_l); the three wheel patterns that pull the body by nothing
+    vibrate alone at √((k_u + k_l)/m_w)."""
+    params = {
+        **TRUCK,
+        "axle_masses": 700.0,
+        "suspension_stiffness": 6e5,
+        "tyre_stiffness": 2.4e6,
+        **LATERAL,
+        "lateral_suspension_stiffness": 4e5,
+        "lateral_tyre_stiffness": 8e5,
+    }
+    model = rigid_truck_3d(params)
+    lateral = sorted(characteristic_frequencies(model)["lateral"])
+    mb, mw, ku, kl = 8000.0, 350.0, 2e5, 4e5  # per side: half of the axle's values
+    K = np.array([[4 * ku, -4 * ku], [-4 * ku, 4 * ku + 4 * kl]])
+    D = np.diag(np.array([mb, 4 * mw]) ** -0.5)
+    chain = np.sqrt(np.linalg.eigvalsh(D @ K @ D))
+    expected = sorted([*chain / (2 * np.pi), *[np.sqrt((ku + kl) / mw) / (2 * np.pi)] * 3])
+    np.testing.assert_allclose(lateral, expected, rtol=1e-10)
+
+
+def _hermite_rows(x_grid, shape, slope, x):
+    """Mode ordinates and x-slopes of one line at x (cubic Hermite on the grid; zero off it),
+    written here independently of the kernel's interpolation."""
+    if x < x_grid[0] or x > x_grid[-1]:
+        return np.zeros(shape.shape[1]), np.zeros(shape.shape[1])
+    k = min(int(np.searchsorted(x_grid, x, side="right")) - 1, x_grid.size - 2)
+    h = x_grid[k + 1] - x_grid[k]
+    s = (x - x_grid[k]) / h
+    H = np.array(
+        [2 * s**3 - 3 * s**2 + 1, (s**3 - 2 * s**2 + s) * h, -2 * s**3 + 3 * s**2, (s**3 - s**2) * h]
+    )
+    dH = np.array([(6 * s**2 - 6 * s) / h, 3 * s**2 - 4 * s + 1, (-6 * s**2 + 6 * s) / h, 3 * s**2 - 2 * s])
+    rows = np.stack([shape[k], slope[k], shape[k + 1], slope[k + 1]])
+    return H @ rows, dH @ rows
+
+
+def _bump(x):
+    s = x - BUMP["at"]
+    inside = np.abs(s) <= BUMP["length"] / 2
+    r = np.where(inside, BUMP["height"] / 2 * (1 + np.cos(2 * np.pi * s / BUMP["length"])), 0.0)
+    slope = np.where(
+        inside, -BUMP["height"] / 2 * np.sin(2 * np.pi * s / BUMP["length"]) * 2 * np.pi / BUMP["length"], 0.0
+    )
+    return r, slope
+
+
+def test_roll_drives_the_lateral_springs_and_the_deck_against_solve_ivp():
+    """A bump under the left wheels rolls the truck; with its lateral springs 0.8 m above the
+    roll axis the roll pulls the wheels sideways and their lateral tyre forces move the
+    spine's lateral modes, while the vertical tyres move its vertical and torsional ones.
+    Against the same equations integrated by DOP853 (attached tyres, Δt = 0.5 ms): every
+    modal coordinate within 3e-3 of its history's peak, and every tyre force, vertical and
+    lateral, within 5e-4 of its swing.  Measured: the lateral modes 7.7e-6 to 1.4e-3, the
+    vertical ones ≤ 9.9e-5, the torsional 2.0e-4 to 2.1e-3 (the largest at 13.7 Hz, whose
+    Newmark period error (ωΔt)²/12 is the largest of the set); tyre forces ≤ 1.5e-4."""
+    params = {**TRUCK, **LATERAL, "lateral_spring_height": 0.8}
+    feature = {"kind": "bump", "position": BUMP["at"], "length": BUMP["length"], "height": BUMP["height"]}
+    sc = scenario(
+        params,
+        bridge=SPINE,
+        contact="attached",
+        dt=5e-4,
+        duration=3.2,
+        features=[{**feature, "track": "left"}],
+    )
+    ds = bridgevbi.simulate(sc)
+    event = prepare(sc)
+    model, bridge = event.models[0], event.bridge
+    lines = event.contact_lane
+    lateral = event.problem.vertical_contacts == 0
+    left = model.contact_lateral > 0
+    A, kt, ct = model.contact_attachment, model.contact_stiffness, model.contact_damping
+    x_grid = bridge.x
+
+    def contacts(t):
+        n = model.n_contacts
+        phi, vdphi = np.zeros((n, bridge.n_modes)), np.zeros((n, bridge.n_modes))
+        r, rd = np.zeros(n), np.zeros(n)
+        for c in range(n):
+            x = START + SPEED * t + model.contact_offset[c]
+            phi[c], d = _hermite_rows(x_grid, bridge.mode_shape[lines[c]], bridge.mode_slope[lines[c]], x)
+            vdphi[c] = SPEED * d
+            if left[c] and not lateral[c]:
+                rc, sc_ = _bump(x)
+                r[c], rd[c] = rc, SPEED * sc_
+        return phi, vdphi, r, rd
+
+    solution, force = vehicle_on_modal_deck(
+        model.mass,
+        model.damping - A.T @ (ct[:, None] * A),
+        model.stiffness - A.T @ (kt[:, None] * A),
+        A,
+        kt,
+        ct,
+        model.static_contact_force,
+        contacts,
+        2 * np.pi * bridge.frequency,
+        bridge.damping_ratio,
+        float(ds.time[-1]),
+    )
+    t = ds.time.values
+    states = np.array([solution(tt) for tt in t])
+    forces = np.array([force(tt, y) for tt, y in zip(t, states)])
+    nd = model.n_dof
+    q_ref = states[:, 2 * nd : 2 * nd + bridge.n_modes]
+    q = ds.modal_coordinate.values
+    kinds = bridge.attrs["mode_kind"].split(",")
+    assert {"vertical", "torsional", "lateral"} <= set(kinds)
+    for m in range(bridge.n_modes):
+        scale = np.abs(q_ref[:, m]).max()
+        assert scale > 0, kinds[m]
+        assert np.abs(q[:, m] - q_ref[:, m]).max() <= 3e-3 * scale, (m, kinds[m])
+    nv = model.n_vertical_contacts
+    vertical_ref, lateral_ref = forces[:, :nv], forces[:, nv:]
+    vertical_got = ds.contact_force.values[:, 0, :nv]
+    lateral_got = ds.lateral_contact_force.values[:, 0, : model.n_contacts - nv]
+    for got, ref in ((vertical_got, vertical_ref), (lateral_got, lateral_ref)):
+        for c in range(ref.shape[1]):
+            swing = np.abs(ref[:, c] - ref[0, c]).max()
+            assert np.abs(got[:, c] - ref[:, c]).max() <= 5e-4 * swing, c
+    assert np.abs(lateral_ref).max() > 100.0  # the roll did pull the wheels sideways [N]
+
+
+def test_a_wheel_in_the_air_has_no_lateral_force():
+    params = {**TRUCK, **LATERAL, "lateral_spring_height": 0.8}
+    feature = {"kind": "bump", "position": BUMP["at"], "length": 1.0, "height": 0.08, "track": "left"}
+    ds = bridgevbi.simulate(scenario(params, bridge=SPINE, dt=1e-3, duration=3.0, features=[feature]))
+    vertical, lateral = ds.contact_force.values[:, 0], ds.lateral_contact_force.values[:, 0]
+    flying = vertical == 0.0
+    assert flying.sum() > 10  # the bump threw a wheel
+    assert np.all(lateral[flying] == 0.0)
+    assert np.abs(lateral[~flying & np.isfinite(lateral)]).max() > 100.0
+    assert float(ds.airborne_time.max()) > 0
+
+
+@pytest.mark.parametrize(
+    ("change", "key"),
+    [
+        ({"lateral_suspension_stiffness": 3e5}, "parameters.lateral_suspension_stiffness"),
+        ({"lateral_tyre_stiffness": 5e5}, "parameters.lateral_suspension_stiffness"),
+        (
+            {"lateral_tyre_stiffness": 5e5, "lateral_suspension_stiffness": -1.0},
+            "parameters.lateral_suspension_stiffness",
+        ),
+        ({"lateral_spring_height": 0.5}, "parameters.lateral_spring_height"),
+        ({**LATERAL, "lateral_spring_height": "high"}, "parameters.lateral_spring_height"),
+    ],
+)
+def test_bad_lateral_parameters_name_the_key(change, key):
+    with pytest.raises(ScenarioError) as err:
+        rigid_truck_3d({**TRUCK, **change})
+    assert err.value.key == key
+
+
+@pytest.mark.parametrize(
+    ("vid", "vertical", "lateral"), [("heavy_truck_3d", 11, 8), ("van_3d", 7, 5), ("car_3d", 7, 5)]
+)
+def test_zhou_chen_vehicles_have_the_papers_dof_counts(vid, vertical, lateral):
+    """Zhou & Chen (2014) §2: the heavy truck has "19 DOFs including 11 independent vertical
+    and 8 lateral", the light truck and the car 12 (7 vertical, 5 lateral); their Table 4
+    lateral values are in the database."""
+    from bridgevbi.vehicles.database import vehicle_from_database
+
+    model = vehicle_from_database(vid)
+    labels = model.dof_labels
+    assert sum(label.endswith("_lateral") for label in labels) == lateral
+    assert len(labels) - lateral == vertical
+    assert model.n_contacts == 2 * model.n_vertical_contacts
+    assert np.all(model.static_contact_force[model.n_vertical_contacts :] == 0.0)
