@@ -4,15 +4,14 @@ decks, per time step, against the planar TVDUM case.
 Run:  python benchmarks/bench_spatial.py        (a few minutes on 2 cores)
 
 The busy flow of ``bench_solver.py`` (100 vehicles M1-M7, two lanes, 3 x 40 m, 50 modes,
-dt = 0.01 s), and the same vehicles as spatial models: each database entry's parameters
-plus a 1.8 m track and a roll radius of gyration of 0.6 m for every body (benchmark
-assumptions: the TVDUM paper gives no spatial parameters; they change the cost not at all),
-on the beam, on a spine (GJ, I_p) and on a five-girder grillage of the same spans, each
-with 50 modes; and with lateral DOFs (TVDUM's 4 n_z + 4 and 4 n_z + 7: the lateral springs
-in Zhou & Chen's ratios to the vertical ones, upper 0.75 × the suspension, lower 1/3 of the
-tyre, the dampers equal to the vertical ones; springs 0.5 m above the roll axes) on a spine
-with lateral modes.  Prints measured figures only; the kernel's wall time over its steps, best
-of two runs after a warm-up, on one core.
+dt = 0.01 s), and the same vehicles as the database's spatial models M1_3d ... M7_3d
+(TVDUM's 3D DOF sets, 4 n_z + 4 and 4 n_z + 7; their spatial values from Zhou & Chen's heavy
+truck, ``data/vehicles/SOURCES.md`` §7a), on the beam, on a spine (GJ, I_p) and on a
+five-girder grillage of the same spans, each with 50 modes: these decks do not move
+laterally, so the vehicles' lateral DOFs, uncoupled (springs at the roll axes), are left
+out of the solve; and on a spine with lateral modes, where they are solved, and the same
+with the lateral springs 0.5 m above the roll axes. Prints measured figures only; the
+kernel's wall time over its steps, best of two runs after a warm-up, on one core.
 """
 
 from __future__ import annotations
@@ -25,8 +24,6 @@ import platform
 import time
 
 from bench_solver import THREE_SPAN, busy_flow, timed
-
-from bridgevbi.vehicles.database import load_vehicle_database
 
 LANES = [{"offset": -1.8}, {"offset": 1.8}]
 SPINE = dict(THREE_SPAN, torsional_rigidity=2.0e11, polar_mass_moment=4.0e5)
@@ -43,36 +40,11 @@ GRILLAGE = {
 }
 
 
-def spatial(vehicles):
-    """The vehicles as rigid_truck_3d / tractor_semitrailer_3d with the benchmark's track
-    and roll radii."""
-    db = load_vehicle_database()
-    out = []
-    for v in vehicles:
-        entry = db[v["model"]]
-        params = dict(entry["parameters"], track_width=1.8)
-        if entry["model"] == "rigid_truck":
-            params["roll_radius_of_gyration"] = 0.6
-        else:
-            params.update(tractor_roll_radius_of_gyration=0.6, trailer_roll_radius_of_gyration=0.6)
-        out.append(dict(v, model=entry["model"] + "_3d", parameters=params))
-    return out
-
-
-def with_lateral(vehicles):
-    """The spatial vehicles with lateral DOFs (module docstring)."""
-    out = []
-    for v in vehicles:
-        p = dict(v["parameters"])
-        p.update(
-            lateral_suspension_stiffness=[0.75 * k for k in p["suspension_stiffness"]],
-            lateral_suspension_damping=p.get("suspension_damping", 0.0),
-            lateral_tyre_stiffness=[k / 3 for k in p["tyre_stiffness"]],
-            lateral_tyre_damping=p.get("tyre_damping", 0.0),
-            lateral_spring_height=0.5,
-        )
-        out.append(dict(v, parameters=p))
-    return out
+def spatial(vehicles, spring_height=None):
+    """The vehicles as the database's M1_3d ... M7_3d (with ``spring_height`` [m]: their
+    upper lateral springs that high above the roll axes)."""
+    extra = {} if spring_height is None else {"parameters": {"lateral_spring_height": spring_height}}
+    return [dict(v, model=v["model"] + "_3d", **extra) for v in vehicles]
 
 
 def case(bridge, vehicles, contact="unilateral"):
@@ -105,7 +77,8 @@ def main():
         ("beam, spatial vehicles (2 wheels an axle)", THREE_SPAN, solid),
         ("spine (torsion), spatial vehicles", SPINE, solid),
         ("grillage (5 girders), spatial vehicles", GRILLAGE, solid),
-        ("spine with lateral modes, lateral DOFs", LATERAL_SPINE, with_lateral(solid)),
+        ("spine with lateral modes, lateral DOFs", LATERAL_SPINE, solid),
+        ("the same, lateral springs 0.5 m high", LATERAL_SPINE, spatial(planar, spring_height=0.5)),
     ]
     for label, bridge, vehicles in rows:
         event, us = case(bridge, vehicles)

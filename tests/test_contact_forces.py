@@ -70,7 +70,7 @@ def test_dense_form_is_nan_exactly_where_the_vehicle_is_inactive():
     np.testing.assert_array_equal(steps * p.time_step, airborne_time(dense, p.time_step))
     # the same windows, finite at the same steps, and no other
     forces = result.contact_forces
-    assert forces.same_windows(forces)
+    assert forces.pattern().matches(forces)
     holed = ContactForces(forces.values.copy(), forces.start, forces.first, forces.count, forces.n_steps)
     holed.values[forces.start[0]] = np.nan
-    assert not forces.same_windows(holed)
+    assert not forces.pattern().matches(holed)

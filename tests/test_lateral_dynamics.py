@@ -84,21 +84,43 @@ def scenario(params, bridge=BEAM, roughness=None, contact="unilateral", dt=0.005
     }
 
 
-def test_lateral_dofs_without_lateral_deck_modes_leave_the_vertical_answer():
-    """On a beam (no lateral modes) and h = 0, rough enough that wheels fly: the vertical
-    responses, tyre forces and airborne times of the truck with lateral DOFs are those of the
-    truck without them to 1e-9 of their peaks (round-off of the larger solves), and every
-    lateral force is exactly zero."""
-    plain = bridgevbi.simulate(scenario(TRUCK, roughness="E"), rng=np.random.default_rng(3))
-    lateral = bridgevbi.simulate(scenario({**TRUCK, **LATERAL}, roughness="E"), rng=np.random.default_rng(3))
-    assert float(plain.airborne_time.max()) > 0.1
-    for name in ("displacement", "bending_moment", "contact_force"):
-        a, b = plain[name].values, lateral[name].values
-        assert np.nanmax(np.abs(a - b)) <= 1e-9 * np.nanmax(np.abs(a)), name
-    np.testing.assert_array_equal(plain.airborne_time.values, lateral.airborne_time.values)
-    forces = lateral.lateral_contact_force.values
-    assert np.all(forces[np.isfinite(forces)] == 0.0)
-    assert "lateral_contact_force" not in plain
+def test_uncoupled_lateral_dofs_leave_the_vertical_answer():
+    """h = 0 (the lateral springs at the roll axis), rough enough that wheels fly.  On a
+    spine with lateral modes the lateral DOFs are solved and stay at rest: the vertical
+    responses, tyre forces and airborne times are those of the truck without them to 1e-9
+    of their peaks (round-off of the larger solves), every lateral force exactly zero.  On a
+    beam, which has no lateral modes, they are left out (VehicleModel.without_inert_lateral)
+    and the event is the one without them, bit for bit."""
+    spine = {**SPINE, "spans": [20.0, 25.0]}
+    for bridge, kept in ((spine, True), (BEAM, False)):
+        plain = bridgevbi.simulate(
+            scenario(TRUCK, bridge=bridge, roughness="E"), rng=np.random.default_rng(3)
+        )
+        lateral = bridgevbi.simulate(
+            scenario({**TRUCK, **LATERAL}, bridge=bridge, roughness="E"), rng=np.random.default_rng(3)
+        )
+        assert float(plain.airborne_time.max()) > 0.1
+        for name in ("displacement", "bending_moment", "contact_force"):
+            a, b = plain[name].values, lateral[name].values
+            if kept:
+                assert np.nanmax(np.abs(a - b)) <= 1e-9 * np.nanmax(np.abs(a)), name
+            else:
+                np.testing.assert_array_equal(a, b)
+        np.testing.assert_array_equal(plain.airborne_time.values, lateral.airborne_time.values)
+        assert ("lateral_contact_force" in lateral) is kept
+        if kept:
+            forces = lateral.lateral_contact_force.values
+            assert np.all(forces[np.isfinite(forces)] == 0.0)
+        assert "lateral_contact_force" not in plain
+
+
+def test_lateral_dofs_coupled_by_roll_stay_on_a_laterally_rigid_deck():
+    """With h ≠ 0 roll moves the lateral DOFs even on a deck that does not move laterally
+    (the beam): they are kept, and their tyre forces are not zero."""
+    sc = scenario({**TRUCK, **LATERAL, "lateral_spring_height": 0.8}, roughness="C")
+    sc["road"]["track_spacing"] = 2.0  # two wheel tracks: the road rolls the truck
+    ds = bridgevbi.simulate(sc, rng=np.random.default_rng(3))
+    assert np.nanmax(np.abs(ds.lateral_contact_force.values)) > 100.0  # [N]
 
 
 def test_lateral_frequencies_of_a_truck_on_rigid_ground_closed_form():
@@ -226,18 +248,107 @@ def test_roll_drives_the_lateral_springs_and_the_deck_against_solve_ivp():
             swing = np.abs(ref[:, c] - ref[0, c]).max()
             assert np.abs(got[:, c] - ref[:, c]).max() <= 5e-4 * swing, c
     assert np.abs(lateral_ref).max() > 100.0  # the roll did pull the wheels sideways [N]
+    # the deck's lateral displacement and rotation at the stations: the reference's modal
+    # coordinates on the spine's own lateral and rotation shapes
+    spine = event.outputs.spine
+    for name, shape, slope in (
+        ("lateral_displacement", spine.lateral_shape, spine.lateral_slope),
+        ("rotation", spine.rotation_shape, spine.rotation_slope),
+    ):
+        for k, x in enumerate(ds.station.values):
+            rows = _hermite_rows(spine.x, shape, slope, float(x))[0]
+            ref = q_ref @ rows
+            assert np.abs(ds[name].values[:, k] - ref).max() <= 3e-3 * np.abs(ref).max(), (name, x)
 
 
 def test_a_wheel_in_the_air_has_no_lateral_force():
+    """Behind a planar truck (no lateral DOFs: the lateral contacts' wheels are found across
+    vehicles), a bump throws the lateral truck's left wheels: once its lateral motion has
+    started, a lateral tyre force is zero exactly at the steps its wheel is in the air."""
     params = {**TRUCK, **LATERAL, "lateral_spring_height": 0.8}
     feature = {"kind": "bump", "position": BUMP["at"], "length": 1.0, "height": 0.08, "track": "left"}
-    ds = bridgevbi.simulate(scenario(params, bridge=SPINE, dt=1e-3, duration=3.0, features=[feature]))
-    vertical, lateral = ds.contact_force.values[:, 0], ds.lateral_contact_force.values[:, 0]
+    sc = scenario(params, bridge=SPINE, dt=1e-3, duration=4.0, features=[feature])
+    sc["vehicles"].insert(0, {"model": "M2", "speed": SPEED, "position": START + 14.0})
+    ds = bridgevbi.simulate(sc)
+    vertical, lateral = ds.contact_force.values[:, 1], ds.lateral_contact_force.values[:, 1]
+    assert "lateral_contact_force" in ds and np.isnan(ds.lateral_contact_force.values[:, 0]).all()
     flying = vertical == 0.0
     assert flying.sum() > 10  # the bump threw a wheel
-    assert np.all(lateral[flying] == 0.0)
-    assert np.abs(lateral[~flying & np.isfinite(lateral)]).max() > 100.0
+    started = int(np.argmax(np.any(np.abs(np.nan_to_num(lateral)) > 1.0, axis=1)))
+    assert started > 0
+    n = lateral.shape[1]
+    np.testing.assert_array_equal(lateral[started:] == 0.0, flying[started:, :n])
+    assert np.abs(lateral[~flying[:, :n] & np.isfinite(lateral)]).max() > 100.0
     assert float(ds.airborne_time.max()) > 0
+
+
+def test_roll_pulls_the_wheels_to_the_right_signs_of_eq_2():
+    """Eq. (2) by its physics, not its assembly: the left wheels climb a bump, the body
+    rolls left side up (φ > 0); its lateral springs, 0.8 m above the roll axis, move by
+    −h φ < 0 and pull the wheels towards −y (Y < 0), and the deck, laterally rigid, pushes
+    them back: lateral tyre force on the wheel > 0, the first clear motion of each."""
+    params = {**TRUCK, **LATERAL, "lateral_spring_height": 0.8}
+    feature = {"kind": "bump", "position": BUMP["at"], "length": 3.0, "height": 0.02, "track": "left"}
+    ds = bridgevbi.simulate(scenario(params, dt=1e-3, duration=2.5, features=[feature]))
+    labels = list(ds.dof_label.values[0])
+    z = ds.vehicle_displacement.values[:, 0]
+    roll = z[:, labels.index("body_roll")]
+    wheel = z[:, labels.index("axle_1_left_lateral")]
+    force = ds.lateral_contact_force.values[:, 0, 0]
+
+    def first_clear(history):
+        h = np.nan_to_num(history)
+        return h[int(np.argmax(np.abs(h) > 0.1 * np.abs(h).max()))]
+
+    assert first_clear(roll) > 0
+    assert first_clear(wheel) < 0
+    assert first_clear(force) > 0
+
+
+def test_an_oncoming_truck_is_the_same_truck_turned_round():
+    """Turning the whole scene 180° about the vertical axis through the span's centre (x to
+    L − x, y to −y): the truck from the other end towards −x over the same bump under its
+    left wheels (the deck's right track).  Each modal coordinate is then ±1 times the first
+    one's, by the mode's symmetry s (φ(L − x) = s φ(x)): s for vertical modes, −s for
+    torsional and lateral ones (θ and v change sign with y), within 5e-4 of its peak (the
+    road grids of the two runs are not each other's mirror); the lateral tyre forces, in
+    the deck's axes, change sign."""
+    params = {**TRUCK, **LATERAL, "lateral_spring_height": 0.8}
+    bump = {"kind": "bump", "length": BUMP["length"], "height": BUMP["height"]}
+    L = SPINE["spans"][0]
+    a = scenario(
+        params,
+        bridge=SPINE,
+        contact="attached",
+        dt=1e-3,
+        duration=3.2,
+        features=[{**bump, "position": BUMP["at"], "track": "left"}],
+    )
+    b = scenario(
+        params,
+        bridge=SPINE,
+        contact="attached",
+        dt=1e-3,
+        duration=3.2,
+        features=[{**bump, "position": L - BUMP["at"], "track": "right"}],
+    )
+    b["vehicles"][0].update(direction=-1, position=L - START)
+    A, B = bridgevbi.simulate(a), bridgevbi.simulate(b)
+    spine = prepare(a).outputs.spine
+    kinds = spine.attrs["mode_kind"].split(",")
+    for m, kind in enumerate(kinds):
+        shape = {
+            "vertical": spine.mode_shape[0],
+            "torsional": spine.rotation_shape,
+            "lateral": spine.lateral_shape,
+        }
+        phi = shape[kind][:, m]
+        s = np.sign(phi @ phi[::-1])
+        expected = s if kind == "vertical" else -s
+        qa, qb = A.modal_coordinate.values[:, m], B.modal_coordinate.values[:, m]
+        assert np.abs(qb - expected * qa).max() <= 5e-4 * np.abs(qa).max(), (m, kind)
+    fa, fb = A.lateral_contact_force.values[:, 0], B.lateral_contact_force.values[:, 0]
+    assert np.nanmax(np.abs(fb + fa)) <= 5e-4 * np.nanmax(np.abs(fa))
 
 
 @pytest.mark.parametrize(
@@ -274,3 +385,35 @@ def test_zhou_chen_vehicles_have_the_papers_dof_counts(vid, vertical, lateral):
     assert len(labels) - lateral == vertical
     assert model.n_contacts == 2 * model.n_vertical_contacts
     assert np.all(model.static_contact_force[model.n_vertical_contacts :] == 0.0)
+
+
+def test_yaw_frequency_of_a_body_on_its_lateral_springs_closed_form():
+    """The optional yaw DOF: a body yawing by ψ stretches the upper lateral spring of each
+    side of an axle x_a − x_b from its centre of mass by (x_a − x_b) ψ (eq. 2).  With the
+    axles ±2 m from it (equal springs: yaw does not couple to the lateral translation) and
+    tyres too stiff to yield (1e12 N/m laterally), the yaw frequency is
+    √(Σ k_u (x_a − x_b)² / I_z) / 2π over the four springs, within 1e-5 (the tyres' and
+    wheels' share); without yaw_inertia there is no yaw DOF."""
+    params = {
+        **TRUCK,
+        "axle_masses": 700.0,
+        "suspension_stiffness": 6e5,
+        "tyre_stiffness": 2.4e6,
+        **LATERAL,
+        "lateral_suspension_stiffness": 4e5,
+        "lateral_tyre_stiffness": 1e12,
+        "yaw_inertia": 3.0e4,
+    }
+    model = rigid_truck_3d(params)
+    assert "body_yaw" in model.dof_labels
+    yaw = characteristic_frequencies(model)["yaw"]
+    ku = 2e5  # per side
+    expected = np.sqrt(4 * ku * 2.0**2 / 3.0e4) / (2 * np.pi)
+    assert len(yaw) == 1
+    assert yaw[0] == pytest.approx(expected, rel=1e-5)
+    assert (
+        "body_yaw" not in rigid_truck_3d({k: v for k, v in params.items() if k != "yaw_inertia"}).dof_labels
+    )
+    with pytest.raises(ScenarioError) as err:
+        rigid_truck_3d({**TRUCK, "yaw_inertia": 3.0e4})
+    assert err.value.key == "parameters.yaw_inertia"

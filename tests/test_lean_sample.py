@@ -204,7 +204,7 @@ def test_static_response_of_other_steps_is_not_reused():
     # statics computed with no contact simulated at any step (forces NaN over the windows)
     wrong = StaticResponse(
         {k: np.zeros_like(v) for k, v in static.values.items()},
-        dataclasses.replace(static.simulated, values=np.full_like(static.simulated.values, np.nan)),
+        dataclasses.replace(static.simulated, finite=np.zeros_like(static.simulated.finite)),
     )
     again, used, _ = event_responses(event, result, wrong)
     assert used is not wrong

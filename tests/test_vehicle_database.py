@@ -57,7 +57,7 @@ DIVINE_HOP_BAND = (11.5, 13.5)
 BANDS = {"bounce": (1.0, 3.5), "pitch": (1.0, 5.0), "axle_hop": (8.0, 16.0)}
 
 ALL_IDS = [f"M{i}" for i in range(1, 8)] + ["DIVINE_steel", "DIVINE_air", "car", "van", "car_3d", "van_3d"]
-ALL_IDS += ["heavy_truck", "heavy_truck_3d"]
+ALL_IDS += ["heavy_truck", "heavy_truck_3d"] + [f"M{i}_3d" for i in range(1, 8)]
 
 # Zhou & Chen (2014, seed 001) Table 4 (per wheel: mass, upper = suspension and lower = tyre
 # vertical spring and damper) and Table 5 (D1 = D2: axle distance from the body's centre of
@@ -316,4 +316,23 @@ def test_zhou_chen_heavy_truck():
         planar.static_contact_force / GRAVITY,
         [2405.0, 3930.0 / 2 + 15700.0 * 2.6 / 6.2 + 3000.0, 11116.129],
         rtol=1e-6,
+    )
+
+
+@pytest.mark.parametrize("i", range(1, 8))
+def test_spatial_tvdum_models_have_the_papers_dof_sets(models, i):
+    """M1_3d ... M7_3d: TVDUM's DOF counts ("4 nz + 4 ... for a trailer truck 4 nz + 7", Li et
+    al. 2018), and, being their planar entries with equal sides and the lateral springs at
+    the roll axes, the planar model's bounce, pitch and hop frequencies (1e-12), weight and
+    axle loads (each side half)."""
+    planar, spatial = models[f"M{i}"], models[f"M{i}_3d"]
+    nz = planar.n_contacts
+    two_bodies = any(label.startswith("trailer") for label in planar.dof_labels)
+    assert spatial.n_dof == 4 * nz + (7 if two_bodies else 4)
+    fp, fs = characteristic_frequencies(planar), characteristic_frequencies(spatial)
+    for kind in ("bounce", "pitch", "axle_hop"):
+        np.testing.assert_allclose(sorted(fs[kind]), sorted(fp[kind]), rtol=1e-12)
+    nv = spatial.n_vertical_contacts
+    np.testing.assert_allclose(
+        spatial.static_contact_force[:nv], np.repeat(planar.static_contact_force / 2, 2)
     )

@@ -31,7 +31,7 @@ from numpy.typing import NDArray
 from bridgevbi._version import __version__
 from bridgevbi.bridge.build import build_bridge
 from bridgevbi.bridge.lanes import contact_lateral_positions, lane_offsets, lateral_offsets_of, wheel_lines
-from bridgevbi.bridge.modal import ModalBridge
+from bridgevbi.bridge.modal import ModalBridge, hermite_interpolate
 from bridgevbi.config.scenario import Scenario, given_or_default
 from bridgevbi.errors import ScenarioError, warn_input
 from bridgevbi.road.profile import RoadProfile, build_road_profile
@@ -96,6 +96,10 @@ class OutputLines:
     station_bridges : tuple of ModalBridge
         Per output line, the model with that line's displacement influence lines
         (:meth:`bridgevbi.bridge.modal.ModalBridge.station_lines`).
+    spine : ModalBridge or None
+        A spine deck's own model (its reference line's rotation and, with lateral bending,
+        lateral shapes): the event's ``rotation`` and ``lateral_displacement`` at the
+        stations come from it.
     """
 
     girders: tuple[int, ...] | None = None
@@ -105,6 +109,7 @@ class OutputLines:
     station_y: FloatArray | None = None
     station_line: IntArray | None = None
     station_bridges: tuple[ModalBridge, ...] = ()
+    spine: ModalBridge | None = None
 
 
 @dataclass(frozen=True)
@@ -155,8 +160,9 @@ class EventSetup:
         right one
     contact_pair : (C,) or None: for a lateral contact (vehicles with lateral DOFs) the
         vertical contact of its wheel, -1 for a vertical one; None when every contact is
-        vertical.  The lateral contacts run on the last line of ``bridge``
-        (:meth:`~bridgevbi.bridge.modal.ModalBridge.with_lateral_line`) and on a flat road.
+        vertical.  The lateral contacts run on the last two lines of ``bridge``
+        (:meth:`~bridgevbi.bridge.modal.ModalBridge.with_lateral_lines`: +v for vehicles
+        towards +x, −v towards −x) and on a flat road.
     outputs : OutputLines
         The output girders of a grillage or the output lines of off-axis spine stations,
         when there are any
@@ -257,11 +263,16 @@ def event_setup(sc: Scenario) -> EventSetup:
         raise ScenarioError(key, exc.message) from None
     # the deck's lateral modes along its reference line (a spine's; the wheel lines below
     # keep the vertical ordinates only)
+    deck = bridge
     deck_lateral = (bridge.lateral_shape, bridge.lateral_slope)
 
     models = [build_vehicle(v, f"vehicles[{i}]", sc.vehicle_database) for i, v in enumerate(vehicles)]
     if method == "moving_force":
         models = [as_moving_forces(m) for m in models]
+    if deck_lateral[0] is None or not np.any(deck_lateral[0]):
+        # a deck that does not move laterally: lateral DOFs that nothing couples to the
+        # vertical ones would stay at rest (VehicleModel.without_inert_lateral)
+        models = [m.without_inert_lateral() for m in models]
     kin = [kinematics_from_spec(v, f"vehicles[{i}]") for i, v in enumerate(vehicles)]
     checks.check_vehicle_plausibility(
         models, [(f"vehicles[{i}]", k, lane) for i, (k, lane) in enumerate(zip(kin, lanes))]
@@ -438,10 +449,24 @@ def event_setup(sc: Scenario) -> EventSetup:
                 per_girder.append(dataclasses.replace(bridge, influence=influence, influence_slope=slopes))
             girder_bridges = tuple(per_girder)
     contact_pair = _contact_pairs(models)
+    if contact_pair is not None and output.recovery == "mode_acceleration" and _mixed_lateral_modes(deck):
+        # the static influence lines hold the vertical loads only: the quasi-static vertical
+        # response to lateral tyre forces would be missing from such modes
+        raise ScenarioError(
+            "output.recovery",
+            "mode_acceleration recovers the vertical response to vertical loads only, and a mode of "
+            "this modal model moves the deck both laterally and vertically (or in torsion), so the "
+            "lateral tyre forces would miss their quasi-static part; set output.recovery: modal_sum",
+        )
     if contact_pair is not None:
-        # the lateral contacts run on one more line: the deck's lateral displacement
-        bridge = bridge.with_lateral_line(deck_lateral)
-        contact_lane = np.where(contact_pair >= 0, bridge.n_lanes - 1, contact_lane)
+        # the lateral contacts run on two more lines, the deck's lateral displacement in the
+        # axes of a vehicle travelling towards +x and towards −x (its y, to its left, is the
+        # deck's −y): a wheel's lateral DOF is in its vehicle's axes
+        bridge = bridge.with_lateral_lines(deck_lateral)
+        towards = np.repeat(direction, np.diff(con_ptr))
+        contact_lane = np.where(
+            contact_pair >= 0, np.where(towards > 0, bridge.n_lanes - 2, bridge.n_lanes - 1), contact_lane
+        )
     return EventSetup(
         bridge=bridge,
         spans=spans,
@@ -467,9 +492,28 @@ def event_setup(sc: Scenario) -> EventSetup:
         contact_lateral=contact_lateral,
         contact_pair=contact_pair,
         outputs=OutputLines(
-            girders, girder_bridges, girder_y, all_girders, station_y, station_line, station_bridges
+            girders,
+            girder_bridges,
+            girder_y,
+            all_girders,
+            station_y,
+            station_line,
+            station_bridges,
+            deck if deck.is_spine else None,
         ),
     )
+
+
+def _mixed_lateral_modes(deck: ModalBridge) -> bool:
+    """Whether a mode of ``deck`` has lateral ordinates and vertical or rotation ones too
+    (an imported model's coupled modes; the built-in spine's modes are one or the other)."""
+    if deck.lateral_shape is None:
+        return False
+    lateral = np.any(deck.lateral_shape != 0.0, axis=0)
+    vertical = np.any(deck.mode_shape != 0.0, axis=(0, 1))
+    if deck.rotation_shape is not None:
+        vertical |= np.any(deck.rotation_shape != 0.0, axis=0)
+    return bool(np.any(lateral & vertical))
 
 
 def _contact_pairs(models: Sequence[VehicleModel]) -> NDArray[np.int64] | None:
@@ -920,7 +964,8 @@ def to_dataset(event: PreparedEvent, result: SolverResult) -> xr.Dataset:
         force[:, i, :nv] = dense[:, c0 : c0 + nv]
         pos[:, i, :nv] = all_positions[:, c0 : c0 + nv]
         if lateral_force is not None and nl:
-            lateral_force[:, i, :nl] = dense[:, c0 + nv : c0 + nv + nl]
+            # in the deck's axes: a vehicle towards −x has its left (its +y) at the deck's −y
+            lateral_force[:, i, :nl] = p.direction[i] * dense[:, c0 + nv : c0 + nv + nl]
     static = static_axle_loads(event)
     loss = np.any(force <= 0, axis=0)
     airborne = airborne_time(force, p.time_step)
@@ -945,9 +990,9 @@ def to_dataset(event: PreparedEvent, result: SolverResult) -> xr.Dataset:
                     lateral_force,
                     _attrs(
                         "N",
-                        "lateral tyre force on the wheel, positive towards +y (the deck gets its "
-                        "opposite); 0 while the wheel is in the air; NaN for a vehicle without "
-                        "lateral DOFs or while it is not simulated",
+                        "lateral tyre force on the wheel, in the deck's axes: positive towards +y "
+                        "(the deck gets its opposite); 0 while the wheel is in the air; NaN for a "
+                        "vehicle without lateral DOFs or while it is not simulated",
                     ),
                 )
             }
@@ -972,6 +1017,7 @@ def to_dataset(event: PreparedEvent, result: SolverResult) -> xr.Dataset:
             ),
         ),
         "mode_frequency": (("mode",), event.bridge.frequency, _attrs("Hz", "natural frequency")),
+        **_spine_variables(event, result),
         "modal_coordinate": (
             ("time", "mode"),
             result.q,
@@ -1004,6 +1050,38 @@ def to_dataset(event: PreparedEvent, result: SolverResult) -> xr.Dataset:
     ds = xr.Dataset(data, coords=coords)
     ds.attrs.update(_event_attrs(event, result, resp["recovery"]))
     return ds
+
+
+def _spine_variables(event: PreparedEvent, result: SolverResult) -> dict[str, tuple[Any, ...]]:
+    """A spine deck's cross-section rotation θ and, with lateral modes, lateral
+    displacement v of its reference line at the stations' x, by the modal sum (the outputs
+    that torsional and lateral loads, wind and earthquake, will be read by)."""
+    spine = event.outputs.spine
+    if spine is None or spine.rotation_shape is None or spine.rotation_slope is None:
+        return {}
+    x = np.asarray(event.stations, float)
+    out: dict[str, tuple[Any, ...]] = {
+        "rotation": (
+            ("time", "station"),
+            result.q @ hermite_interpolate(spine.x, spine.rotation_shape, spine.rotation_slope, x).T,
+            _attrs(
+                "rad",
+                "rotation of the cross-section about the reference line at the station's x, positive "
+                "counter-clockwise about +x (a point at y > 0 rises by y times it); modal sum",
+            ),
+        )
+    }
+    if spine.lateral_shape is not None and spine.lateral_slope is not None:
+        out["lateral_displacement"] = (
+            ("time", "station"),
+            result.q @ hermite_interpolate(spine.x, spine.lateral_shape, spine.lateral_slope, x).T,
+            _attrs(
+                "m",
+                "lateral displacement of the reference line at the station's x, positive towards +y; "
+                "modal sum",
+            ),
+        )
+    return out
 
 
 def event_coords(event: PreparedEvent) -> dict[str, tuple[Any, ...]]:
@@ -1159,8 +1237,11 @@ def event_dafs(event: PreparedEvent, resp: Mapping[str, Any]) -> tuple[dict[str,
     axle load of the event [N] and L the deck length [m]; a station whose static peak is
     negligible against them (a support) gets NaN with the reason in the variable's
     ``note`` attribute."""
-    weight = float(np.sum(event.problem.static_force))
-    phi1 = float(np.max(np.abs(event.bridge.mode_shape[..., 0])))
+    p = event.problem
+    weight = float(np.sum(p.static_force[p.vertical_contacts]))
+    # the tyres' lines, not the lateral ones (the last two with lateral contacts)
+    lines = event.bridge.mode_shape if p.contact_pair is None else event.bridge.mode_shape[:-2]
+    phi1 = float(np.max(np.abs(lines[..., 0])))
     scales = {
         "displacement": weight * phi1**2 / float(event.bridge.circular_frequency[0]) ** 2,
         "bending_moment": weight * event.bridge.length,

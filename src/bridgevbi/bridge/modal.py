@@ -465,30 +465,33 @@ class ModalBridge:
             **cleared,
         )
 
-    def with_lateral_line(self, lateral: tuple[FloatArray | None, FloatArray | None]) -> ModalBridge:
-        """The model with one more line, last, on which a vehicle's lateral contacts run: its
-        ``mode_shape`` and ``mode_slope`` the deck's lateral displacement v_n [kg^-1/2] and
-        dv_n/dx along the reference line, ``lateral = (lateral_shape, lateral_slope)`` of
-        the deck model (a spine's; zero for a deck without lateral modes, which is rigid
-        laterally).  The line has no static influence lines (zeros): the lateral contacts
-        take no part in the vertical recovery (:func:`bridgevbi.simulation.vertical_part`)."""
+    def with_lateral_lines(self, lateral: tuple[FloatArray | None, FloatArray | None]) -> ModalBridge:
+        """The model with two more lines, last, on which vehicles' lateral contacts run:
+        the deck's lateral displacement v_n [kg^-1/2] and dv_n/dx along the reference line,
+        ``lateral = (lateral_shape, lateral_slope)`` of the deck model (a spine's; zero for
+        a deck without lateral modes, which is rigid laterally), as +v (the next-to-last
+        line, for vehicles towards +x) and −v (the last, towards −x: a wheel's lateral DOF
+        is positive to its vehicle's left, the deck's −y).  The lines have no static
+        influence lines (zeros): the lateral contacts take no part in the vertical recovery
+        (:func:`bridgevbi.simulation.vertical_part`)."""
         shape, slope = lateral
         if shape is None or slope is None:
             shape = slope = np.zeros(self.mode_shape.shape[1:])
+        shape, slope = np.asarray(shape, float), np.asarray(slope, float)
 
-        def line(a: FloatArray, extra: FloatArray) -> FloatArray:
-            return np.concatenate([a, np.asarray(extra, float)[None]], axis=0)
+        def lines(a: FloatArray, extra: FloatArray) -> FloatArray:
+            return np.concatenate([a, extra[None], -extra[None]], axis=0)
 
         def pad(a: FloatArray | None) -> FloatArray | None:
-            return None if a is None else line(a, np.zeros(a.shape[1:]))
+            return None if a is None else lines(a, np.zeros(a.shape[1:]))
 
         return dataclasses.replace(
             self,
-            mode_shape=line(self.mode_shape, shape),
-            mode_slope=line(self.mode_slope, slope),
+            mode_shape=lines(self.mode_shape, shape),
+            mode_slope=lines(self.mode_slope, slope),
             mode_moment=pad(self.mode_moment),
-            influence={k: line(v, np.zeros(v.shape[1:])) for k, v in self.influence.items()},
-            influence_slope={k: line(v, np.zeros(v.shape[1:])) for k, v in self.influence_slope.items()},
+            influence={k: lines(v, np.zeros(v.shape[1:])) for k, v in self.influence.items()},
+            influence_slope={k: lines(v, np.zeros(v.shape[1:])) for k, v in self.influence_slope.items()},
             influence_mode_moment=pad(self.influence_mode_moment),
         )
 

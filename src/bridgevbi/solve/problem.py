@@ -186,14 +186,31 @@ class ContactForces:
             values, (np.cumsum(count) - count).astype(np.int64), self.first[idx], count, self.n_steps
         )
 
-    def same_windows(self, other: ContactForces) -> bool:
-        """Whether ``other`` has the same windows, finite at the same steps."""
+    def pattern(self) -> ContactPattern:
+        """Where these forces were simulated: their windows and finite steps."""
+        return ContactPattern(self.n_steps, self.start, self.first, self.count, np.isfinite(self.values))
+
+
+@dataclass(frozen=True)
+class ContactPattern:
+    """The windows of :class:`ContactForces` and the steps at which their forces are finite
+    (a bool per value, an eighth of the forces' memory): what a static response computed
+    with those forces depends on besides the event's set-up."""
+
+    n_steps: int
+    start: IntArray
+    first: IntArray
+    count: IntArray
+    finite: BoolArray
+
+    def matches(self, forces: ContactForces) -> bool:
+        """Whether ``forces`` have the same windows, finite at the same steps."""
         return (
-            self.n_steps == other.n_steps
-            and np.array_equal(self.start, other.start)
-            and np.array_equal(self.first, other.first)
-            and np.array_equal(self.count, other.count)
-            and np.array_equal(np.isfinite(self.values), np.isfinite(other.values))
+            self.n_steps == forces.n_steps
+            and np.array_equal(self.start, forces.start)
+            and np.array_equal(self.first, forces.first)
+            and np.array_equal(self.count, forces.count)
+            and np.array_equal(self.finite, np.isfinite(forces.values))
         )
 
 

@@ -36,7 +36,7 @@ from bridgevbi.bridge.modal import ModalBridge
 from bridgevbi.solve.superposition import HERMITE, LINEAR, add_influence
 
 if TYPE_CHECKING:  # for the annotations only: problem.py is the solvers' side
-    from bridgevbi.solve.problem import ContactForces, SolverResult
+    from bridgevbi.solve.problem import ContactPattern, SolverResult
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -185,13 +185,13 @@ class StaticResponse:
     values : dict
         ``{response: ndarray (n_t, n_st)}`` for the responses recovered from the model
         (``displacement`` [m], ``bending_moment`` [N m]).
-    simulated : ContactForces
-        The contact forces they were computed with: their windows and the steps at which
-        they are finite (:meth:`~bridgevbi.solve.problem.ContactForces.same_windows`).
+    simulated : ContactPattern
+        Where the contact forces they were computed with were simulated: their windows and
+        the steps at which they are finite (:meth:`~bridgevbi.solve.problem.ContactPattern.matches`).
     """
 
     values: dict[str, FloatArray]
-    simulated: ContactForces
+    simulated: ContactPattern
 
 
 def deck_responses(
@@ -246,7 +246,7 @@ def deck_responses(
     forces = result.contact_forces
     W = np.broadcast_to(np.asarray(static_force, float), (forces.n_contacts,))
     n_t, n_st = forces.n_steps, stations.size
-    reuse = static is not None and static.simulated.same_windows(forces)
+    reuse = static is not None and static.simulated.matches(forces)
     recovery: dict[str, str] = {}
     for response in ("displacement", "bending_moment"):
         if not bridge.has_modal_response(response, stations):
@@ -340,7 +340,7 @@ def deck_responses(
             if fn is not None:
                 statics[response] = (fn / bridge.circular_frequency**2) @ rn.T
         out[f"static_{response}"] = statics[response]
-    used = static if reuse and static is not None else StaticResponse(statics, forces)
+    used = static if reuse and static is not None else StaticResponse(statics, forces.pattern())
     return out, used, vehicles_on_deck
 
 

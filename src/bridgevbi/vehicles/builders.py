@@ -206,6 +206,7 @@ def _drop_dofs(model: VehicleModel, drop: Collection[str], rename: Mapping[str, 
         leaf_connectivity=None if model.leaf_connectivity is None else model.leaf_connectivity[:, keep],
         leaf_friction_force=model.leaf_friction_force,
         leaf_beta=model.leaf_beta,
+        contact_axis=model.contact_axis,
     )
 
 
@@ -449,10 +450,12 @@ def rigid_truck_3d(
       :mod:`bridgevbi.vehicles.spatial` eq. 2), optional: ``lateral_tyre_stiffness`` and
       ``lateral_suspension_stiffness`` [N/m], ``lateral_tyre_damping`` and
       ``lateral_suspension_damping`` [N s/m], per axle (both sides, shared equally) or
-      per side (``_left``/``_right``), and ``lateral_spring_height`` [m] of the upper
-      lateral springs above the body's roll axis (default 0: no roll–lateral coupling).
+      per side (``_left``/``_right``), ``lateral_spring_height`` [m] of the upper
+      lateral springs above the body's roll axis (default 0: no roll–lateral coupling),
+      and ``yaw_inertia`` [kg m²] of the body (optional: a yaw DOF; neither source paper
+      has one).
     """
-    spatial_keys = {"roll_inertia", "roll_radius_of_gyration"}
+    spatial_keys = {"roll_inertia", "roll_radius_of_gyration", "yaw_inertia"}
     check_keys(
         params,
         _rigid_truck_keys(params) | _SPATIAL_AXLE_KEYS | spatial_keys,
@@ -471,7 +474,16 @@ def rigid_truck_3d(
     axles = _spatial_axles(params, x, [0] * x.size, masses, key)
     return assemble_spatial_vehicle(
         name,
-        [SpatialBody(body_mass, inertia, roll, x_cg, lateral_spring_height=_spring_height(params, key))],
+        [
+            SpatialBody(
+                body_mass,
+                inertia,
+                roll,
+                x_cg,
+                lateral_spring_height=_spring_height(params, key),
+                yaw_inertia=_yaw_inertia(params, "yaw_inertia", key),
+            )
+        ],
         axles,
         static,
         key,
@@ -489,6 +501,17 @@ def _spring_height(params: Mapping[str, Any], key: str) -> float:
             "given without lateral_tyre_stiffness: the vehicle has no lateral DOFs",
         )
     return number_field(params, "lateral_spring_height", key, "m")
+
+
+def _yaw_inertia(params: Mapping[str, Any], name: str, key: str) -> float:
+    """A body's yaw inertia [kg m²] (default 0: no yaw DOF), only with lateral DOFs."""
+    if name not in params:
+        return 0.0
+    if not any(f"lateral_tyre_stiffness{side}" in params for side in ("", "_left", "_right")):
+        raise ScenarioError(
+            f"{key}.{name}", "given without lateral_tyre_stiffness: the vehicle has no lateral DOFs"
+        )
+    return number_field(params, name, key, "kg m^2", positive=True)
 
 
 def _axles(
@@ -655,8 +678,9 @@ def tractor_semitrailer_3d(
     ``tractor_roll_radius_of_gyration``, ``trailer_roll_radius_of_gyration`` [m]), and the
     optional ``axle_roll_inertia``, ``suspension_spacing``, per-side
     ``<quantity>_left``/``_right`` lists and lateral keys of :func:`rigid_truck_3d`
-    (``lateral_spring_height`` for both bodies; the fifth wheel couples them vertically
-    only, as Zhou & Chen's 19 DOFs).
+    (``lateral_spring_height`` for both bodies, ``tractor_yaw_inertia`` and
+    ``trailer_yaw_inertia`` [kg m²] for their optional yaw DOFs; the fifth wheel couples
+    the bodies vertically only, as Zhou & Chen's 19 DOFs).
     """
     spatial_keys = {
         "track_width",
@@ -664,6 +688,8 @@ def tractor_semitrailer_3d(
         "trailer_roll_inertia",
         "tractor_roll_radius_of_gyration",
         "trailer_roll_radius_of_gyration",
+        "tractor_yaw_inertia",
+        "trailer_yaw_inertia",
     }
     check_keys(params, _TRACTOR_KEYS | _SPATIAL_AXLE_KEYS | spatial_keys, key, problem="unknown parameter")
     t = _tractor_semitrailer_parts(params, key)
@@ -675,6 +701,7 @@ def tractor_semitrailer_3d(
             t.tractor_x,
             "tractor",
             _spring_height(params, key),
+            _yaw_inertia(params, "tractor_yaw_inertia", key),
         ),
         SpatialBody(
             t.trailer_mass,
@@ -683,6 +710,7 @@ def tractor_semitrailer_3d(
             t.trailer_x,
             "trailer",
             _spring_height(params, key),
+            _yaw_inertia(params, "trailer_yaw_inertia", key),
         ),
     ]
     axles = _spatial_axles(params, t.x, t.body_of_axle, t.masses, key)

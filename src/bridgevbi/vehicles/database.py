@@ -64,6 +64,7 @@ def _load_cached(path: str) -> dict[str, Any]:
     data = read_yaml_checked(p, "vehicle_database")
     if not isinstance(data, dict) or not isinstance(data.get("vehicles"), dict):
         raise ScenarioError("vehicle_database", f"{p}: expected a mapping with key 'vehicles'")
+    _resolve_spatial_versions(data["vehicles"])
     for vid, entry in data["vehicles"].items():
         if (
             not isinstance(entry, dict)
@@ -75,6 +76,26 @@ def _load_cached(path: str) -> dict[str, Any]:
                 f"each entry needs model (one of {sorted(MODEL_BUILDERS)}) and a parameters mapping",
             )
     return data
+
+
+def _resolve_spatial_versions(vehicles: dict[str, Any]) -> None:
+    """Entries with ``spatial_of: <id>`` (the spatial version of a planar entry) get that
+    entry's parameters, sources and class data under their own (their ``model``, their
+    extra parameters and their sources win), so that a spatial version repeats none of its
+    planar entry's values."""
+    for vid, entry in list(vehicles.items()):
+        if not isinstance(entry, dict) or "spatial_of" not in entry:
+            continue
+        base = vehicles.get(entry["spatial_of"])
+        if not isinstance(base, dict) or "spatial_of" in base or not isinstance(base.get("parameters"), dict):
+            raise ScenarioError(
+                f"vehicle_database.{vid}.spatial_of", "expected the id of a planar entry of this database"
+            )
+        merged = {k: v for k, v in base.items() if k not in ("description", "model", "parameters", "sources")}
+        merged.update(entry)
+        merged["parameters"] = {**base["parameters"], **(entry.get("parameters") or {})}
+        merged["sources"] = {**(base.get("sources") or {}), **(entry.get("sources") or {})}
+        vehicles[vid] = merged
 
 
 def load_vehicle_database(path: str | os.PathLike[str] | None = None) -> dict[str, dict[str, Any]]:

@@ -131,6 +131,50 @@ class VehicleModel:
         """Sum of the vertical static contact forces [N]."""
         return float(self.static_contact_force[: self.n_vertical_contacts].sum())
 
+    def without_inert_lateral(self) -> VehicleModel:
+        """The model without its lateral DOFs and contacts when nothing couples them to the
+        vertical ones (lateral springs at the roll axes: M, C and K block-diagonal between
+        the two sets): on a deck without lateral modes and without lateral loads they never
+        move, and leaving them out halves the contacts.  Else, or without lateral DOFs, the
+        model itself."""
+        if self.contact_axis is None:
+            return self
+        lateral = np.array([label.endswith(("_lateral", "_yaw")) for label in self.dof_labels])
+        v, lat = ~lateral, lateral
+        for matrix in (self.mass, self.damping, self.stiffness):
+            if np.any(matrix[np.ix_(v, lat)] != 0.0):
+                return self
+        nv = self.n_vertical_contacts
+        if np.any(self.contact_attachment[:nv][:, lat] != 0.0):
+            return self
+        T = self.transformation
+        keep_phys = None
+        if self.physical_labels is not None and T is not None:
+            keep_phys = np.array([not label.endswith(("_lateral", "_yaw")) for label in self.physical_labels])
+        return VehicleModel(
+            name=self.name,
+            dof_labels=tuple(label for label, keep in zip(self.dof_labels, v) if keep),
+            mass=self.mass[np.ix_(v, v)],
+            damping=self.damping[np.ix_(v, v)],
+            stiffness=self.stiffness[np.ix_(v, v)],
+            contact_offset=self.contact_offset[:nv],
+            contact_attachment=self.contact_attachment[:nv][:, v],
+            contact_stiffness=self.contact_stiffness[:nv],
+            contact_damping=self.contact_damping[:nv],
+            static_contact_force=self.static_contact_force[:nv],
+            physical_labels=None
+            if keep_phys is None or self.physical_labels is None
+            else tuple(label for label, keep in zip(self.physical_labels, keep_phys) if keep),
+            physical_mass=None
+            if keep_phys is None or self.physical_mass is None
+            else self.physical_mass[keep_phys],
+            transformation=None if keep_phys is None or T is None else T[np.ix_(keep_phys, v)],
+            contact_lateral=None if self.contact_lateral is None else self.contact_lateral[:nv],
+            leaf_connectivity=None if self.leaf_connectivity is None else self.leaf_connectivity[:, v],
+            leaf_friction_force=self.leaf_friction_force,
+            leaf_beta=self.leaf_beta,
+        )
+
     def natural_frequencies(self) -> tuple[FloatArray, FloatArray]:
         """Undamped natural frequencies [Hz] on a rigid road, with mode shapes.
 
@@ -158,10 +202,10 @@ def characteristic_frequencies(model: VehicleModel) -> dict[str, list[Any]]:
     -------
     dict
         ``{"bounce": [...], "pitch": [...], "axle_hop": [...], "roll": [...], "lateral": [...],
-        "modes": [(f, kind), ...]}``
+        "yaw": [...], "modes": [(f, kind), ...]}``
     """
     freq, vec = model.natural_frequencies()
-    kinds_all = ("bounce", "pitch", "axle_hop", "roll", "lateral")
+    kinds_all = ("bounce", "pitch", "axle_hop", "roll", "lateral", "yaw")
     out: dict[str, list[Any]] = {k: [] for k in kinds_all}
     out["modes"] = []
     labels: tuple[str, ...] | None
@@ -175,6 +219,8 @@ def characteristic_frequencies(model: VehicleModel) -> dict[str, list[Any]]:
     def kind(label: str) -> str:
         if label.endswith("_lateral"):
             return "lateral"
+        if label.endswith("_yaw"):
+            return "yaw"
         if "roll" in label:
             return "roll"
         if "bogie" in label:  # a bogie's hop and pitch: its axles hopping together or in turn

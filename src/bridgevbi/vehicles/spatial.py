@@ -26,18 +26,27 @@ vertical and lateral; no yaw) and Zhou & Chen's (2014) 8 lateral DOFs of their 1
 tractor–trailer (no yaw either).  On each side of each axle an upper lateral spring–damper
 joins the body, at the height h above its roll axis where the springs act, to the wheel,
 
-    δ_upper = Y_b − h φ_b − Y_{a,s}                                               (2)
+    δ_upper = Y_b + (x_a − x_b) ψ_b − h φ_b − Y_{a,s}                             (2)
 
-(a point at height h of a body rolling by φ moves by −h φ laterally), and a lower one, the
+(a point at height h of a body rolling by φ moves by −h φ laterally; yawing by ψ,
+counter-clockwise seen from above, a point x_a − x_b ahead of the centre of mass moves by
+(x_a − x_b) ψ: the optional yaw DOF, which neither paper has), and a lower one, the
 tyre's lateral stiffness, joins the wheel to the deck: a *lateral contact*
-(``contact_axis`` 1), P = k (v − Y_{a,s}) + c (v̇ − Ẏ_{a,s}), v the deck's lateral
-displacement under the wheel, positive when the deck pulls the wheel to +y; the deck gets
-−P.  It is the vertical contact law (:mod:`bridgevbi.vehicles.model`, eq. 2) with no
-preload and no road, on the deck's lateral mode shapes, and it carries no force while its
-wheel is in the air.  With h = 0 (the papers give no heights) the lateral DOFs are not
-coupled to the vertical ones, and only the deck's lateral motion or loads acting laterally
-(wind, earthquake) move them; with h ≠ 0 roll drives them.  The fifth wheel couples the two
+(``contact_axis`` 1), P = W + k (v − Y_{a,s}) + c (v̇ − Ẏ_{a,s}), v the deck's lateral
+displacement under the wheel in the vehicle's axes (the deck's −v for a vehicle towards
+−x), positive when the deck pulls the wheel to the vehicle's left; the deck gets −P.  It is
+the vertical contact law (:mod:`bridgevbi.vehicles.model`, eq. 2) with no road, on the
+deck's lateral mode shapes, its preload W the tyre's force at the static equilibrium (zero
+for equal sides or given axle loads), and it carries no force while its wheel is in the
+air.  With h = 0 (the papers give no heights) the lateral DOFs are not coupled to the
+vertical ones, and only the deck's lateral motion or loads acting laterally (wind,
+earthquake) move them; with h ≠ 0 roll drives them.  The fifth wheel couples the two
 bodies vertically only, which keeps Zhou & Chen's count of 19.
+
+Two limits of this linear model, both as in Zhou & Chen: a lateral tyre keeps its full
+stiffness whenever its wheel is on the road, whatever its vertical load (no friction limit
+μ P); and a body's lateral DOF is its motion at the roll axis with a diagonal mass, so a
+centre of mass above the roll axis adds no inertial coupling between roll and lateral.
 
 The planar model is its symmetric limit: with equal sides, on a road whose two wheel
 tracks have the same profile and a deck that does not twist, roll is never excited and
@@ -78,6 +87,8 @@ class SpatialBody:
     name: str = "body"
     #: height h [m] above the body's roll axis at which its upper lateral springs act (eq. 2)
     lateral_spring_height: float = 0.0
+    #: yaw inertia about the vertical axis through the centre of mass [kg m²]; 0: no yaw DOF
+    yaw_inertia: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -243,10 +254,15 @@ def assemble_spatial_vehicle(
         # the lateral DOFs after the vertical ones, the lateral contacts after the vertical
         # ones: a vehicle's vertical part is numbered as without them
         body_lateral, wheel_lateral = {}, {}
+        body_yaw: dict[int, int] = {}
         for b, body in enumerate(bodies):
             body_lateral[b] = len(labels)
             labels.append(f"{body.name}_lateral")
             masses.append(body.mass)
+            if body.yaw_inertia > 0:
+                body_yaw[b] = len(labels)
+                labels.append(f"{body.name}_yaw")
+                masses.append(body.yaw_inertia)
         for i, a in enumerate(axles):
             for which in ("left", "right"):
                 wheel_lateral[i, which] = len(labels)
@@ -263,6 +279,8 @@ def assemble_spatial_vehicle(
                 side = getattr(a, which)
                 d = np.zeros(n)  # eq. (2)
                 d[body_lateral[a.body]] = 1.0
+                if a.body in body_yaw:
+                    d[body_yaw[a.body]] = a.x - bodies[a.body].x
                 d[3 * a.body + 2] = -bodies[a.body].lateral_spring_height
                 d[wheel_lateral[i, which]] -= 1.0
                 K += side.lateral_suspension_stiffness * np.outer(d, d)
@@ -365,6 +383,8 @@ def _lateral_dofs(bodies: Sequence[SpatialBody], axles: Sequence[SpatialAxle], k
     for b in bodies:
         if not np.isfinite(b.lateral_spring_height):
             raise ScenarioError(f"{key}.lateral_spring_height", "expected a height [m]")
+        if not (np.isfinite(b.yaw_inertia) and b.yaw_inertia >= 0):
+            raise ScenarioError(f"{key}.yaw_inertia", "expected a yaw inertia ≥ 0 [kg m²]")
     return True
 
 

@@ -430,6 +430,239 @@ vehicles:
         2.0 kN s/m per tyre (DIVINE Table 2 'tyre damping (single tyre) 2.00 kN-s/m'): 4 kN s/m for two
         single tyres, 8 kN s/m for two dual sets.
 
+  # Spatial versions of M1-M7 with TVDUM's DOF sets (4 n_z + 4 for one body, 4 n_z + 7 for a
+  # tractor-semitrailer): each its planar entry's parameters (spatial_of) plus a track, roll
+  # inertias and lateral springs. TVDUM gives none of these values (it refers to Liu 2014, Han et al.
+  # 2013, Zhang 2014); they are taken from Zhou & Chen's (2014) heavy truck, see sources.
+  M1_3d:
+    spatial_of: M1
+    description: "spatial M1 (TVDUM's 12 DOFs: bounce, pitch, roll and lateral of each body, vertical and lateral of each wheel), M1's parameters with Zhou & Chen (2014) heavy-truck track, roll inertia and lateral-spring ratios"
+    model: rigid_truck_3d
+    parameters:
+      track_width: 2.2   # [m] ZC14 Table 5 heavy truck (W1 = 1.10 m)
+      roll_radius_of_gyration: 1.27   # [m] ZC14 Table 4 heavy truck bodies
+      lateral_suspension_stiffness: [234750.0, 1357500.0]   # [N/m] 0.75 x suspension_stiffness
+      lateral_suspension_damping: [4500.0, 25800.0]   # [N s/m] = suspension_damping
+      lateral_tyre_stiffness: [583333.3, 1166666.7]   # [N/m] tyre_stiffness / 3
+      lateral_tyre_damping: [4000.0, 8000.0]   # [N s/m] = tyre_damping
+    sources:
+      track_width: >-
+        Assumption (TVDUM gives no track): Zhou & Chen (2014) Table 5, heavy truck, W1 = 1.10 m from the
+        centre line to each wheel, a 2.2 m track, within the 1.8-2.1 m of heavy-vehicle axles plus tyres.
+      roll_radius_of_gyration: >-
+        Assumption (TVDUM gives no roll inertia): Zhou & Chen (2014) Table 4, heavy truck, roll inertia over
+        mass of both bodies, sqrt(6300 / 3930) = 1.266 m and sqrt(25447 / 15700) = 1.273 m, taken as 1.27 m.
+      lateral_suspension_stiffness: >-
+        Assumption (TVDUM gives no lateral springs): the ratio of Zhou & Chen's (2014) Table 4, where every
+        upper lateral spring is 0.75 x the upper vertical one (280 000 -> 210 000 N/m, ...), applied to
+        M1's suspension_stiffness.
+      lateral_suspension_damping: >-
+        Assumption: Zhou & Chen (2014) Table 4 give one upper damping for both directions; here
+        M1's suspension_damping.
+      lateral_tyre_stiffness: >-
+        Assumption: the ratio of Zhou & Chen's (2014) Table 4, where every lower lateral spring is about
+        1/3 of the lower vertical one (1 730 000 -> 577 000 N/m, ...), applied to M1's tyre_stiffness.
+      lateral_tyre_damping: >-
+        Assumption: Zhou & Chen (2014) Table 4 give one lower damping for both directions; here
+        M1's tyre_damping.
+  M2_3d:
+    spatial_of: M2
+    description: "spatial M2 (TVDUM's 16 DOFs: bounce, pitch, roll and lateral of each body, vertical and lateral of each wheel), M2's parameters with Zhou & Chen (2014) heavy-truck track, roll inertia and lateral-spring ratios"
+    model: rigid_truck_3d
+    parameters:
+      track_width: 2.2   # [m] ZC14 Table 5 heavy truck (W1 = 1.10 m)
+      roll_radius_of_gyration: 1.27   # [m] ZC14 Table 4 heavy truck bodies
+      lateral_suspension_stiffness: [485250.0, 691500.0, 485250.0]   # [N/m] 0.75 x suspension_stiffness
+      lateral_suspension_damping: [9200.0, 13200.0, 9200.0]   # [N s/m] = suspension_damping
+      lateral_tyre_stiffness: [583333.3, 1166666.7, 1166666.7]   # [N/m] tyre_stiffness / 3
+      lateral_tyre_damping: [4000.0, 8000.0, 8000.0]   # [N s/m] = tyre_damping
+    sources:
+      track_width: >-
+        Assumption (TVDUM gives no track): Zhou & Chen (2014) Table 5, heavy truck, W1 = 1.10 m from the
+        centre line to each wheel, a 2.2 m track, within the 1.8-2.1 m of heavy-vehicle axles plus tyres.
+      roll_radius_of_gyration: >-
+        Assumption (TVDUM gives no roll inertia): Zhou & Chen (2014) Table 4, heavy truck, roll inertia over
+        mass of both bodies, sqrt(6300 / 3930) = 1.266 m and sqrt(25447 / 15700) = 1.273 m, taken as 1.27 m.
+      lateral_suspension_stiffness: >-
+        Assumption (TVDUM gives no lateral springs): the ratio of Zhou & Chen's (2014) Table 4, where every
+        upper lateral spring is 0.75 x the upper vertical one (280 000 -> 210 000 N/m, ...), applied to
+        M2's suspension_stiffness.
+      lateral_suspension_damping: >-
+        Assumption: Zhou & Chen (2014) Table 4 give one upper damping for both directions; here
+        M2's suspension_damping.
+      lateral_tyre_stiffness: >-
+        Assumption: the ratio of Zhou & Chen's (2014) Table 4, where every lower lateral spring is about
+        1/3 of the lower vertical one (1 730 000 -> 577 000 N/m, ...), applied to M2's tyre_stiffness.
+      lateral_tyre_damping: >-
+        Assumption: Zhou & Chen (2014) Table 4 give one lower damping for both directions; here
+        M2's tyre_damping.
+  M3_3d:
+    spatial_of: M3
+    description: "spatial M3 (TVDUM's 20 DOFs: bounce, pitch, roll and lateral of each body, vertical and lateral of each wheel), M3's parameters with Zhou & Chen (2014) heavy-truck track, roll inertia and lateral-spring ratios"
+    model: rigid_truck_3d
+    parameters:
+      track_width: 2.2   # [m] ZC14 Table 5 heavy truck (W1 = 1.10 m)
+      roll_radius_of_gyration: 1.27   # [m] ZC14 Table 4 heavy truck bodies
+      lateral_suspension_stiffness: [877500.0, 877500.0, 1200000.0, 1200000.0]   # [N/m] 0.75 x suspension_stiffness
+      lateral_suspension_damping: [16700.0, 16700.0, 22800.0, 22800.0]   # [N s/m] = suspension_damping
+      lateral_tyre_stiffness: [583333.3, 583333.3, 1166666.7, 1166666.7]   # [N/m] tyre_stiffness / 3
+      lateral_tyre_damping: [4000.0, 4000.0, 8000.0, 8000.0]   # [N s/m] = tyre_damping
+    sources:
+      track_width: >-
+        Assumption (TVDUM gives no track): Zhou & Chen (2014) Table 5, heavy truck, W1 = 1.10 m from the
+        centre line to each wheel, a 2.2 m track, within the 1.8-2.1 m of heavy-vehicle axles plus tyres.
+      roll_radius_of_gyration: >-
+        Assumption (TVDUM gives no roll inertia): Zhou & Chen (2014) Table 4, heavy truck, roll inertia over
+        mass of both bodies, sqrt(6300 / 3930) = 1.266 m and sqrt(25447 / 15700) = 1.273 m, taken as 1.27 m.
+      lateral_suspension_stiffness: >-
+        Assumption (TVDUM gives no lateral springs): the ratio of Zhou & Chen's (2014) Table 4, where every
+        upper lateral spring is 0.75 x the upper vertical one (280 000 -> 210 000 N/m, ...), applied to
+        M3's suspension_stiffness.
+      lateral_suspension_damping: >-
+        Assumption: Zhou & Chen (2014) Table 4 give one upper damping for both directions; here
+        M3's suspension_damping.
+      lateral_tyre_stiffness: >-
+        Assumption: the ratio of Zhou & Chen's (2014) Table 4, where every lower lateral spring is about
+        1/3 of the lower vertical one (1 730 000 -> 577 000 N/m, ...), applied to M3's tyre_stiffness.
+      lateral_tyre_damping: >-
+        Assumption: Zhou & Chen (2014) Table 4 give one lower damping for both directions; here
+        M3's tyre_damping.
+  M4_3d:
+    spatial_of: M4
+    description: "spatial M4 (TVDUM's 19 DOFs: bounce, pitch, roll and lateral of each body, vertical and lateral of each wheel), M4's parameters with Zhou & Chen (2014) heavy-truck track, roll inertia and lateral-spring ratios"
+    model: tractor_semitrailer_3d
+    parameters:
+      track_width: 2.2   # [m] ZC14 Table 5 heavy truck (W1 = 1.10 m)
+      tractor_roll_radius_of_gyration: 1.27   # [m] ZC14 Table 4 heavy truck tractor
+      trailer_roll_radius_of_gyration: 1.27   # [m] ZC14 Table 4 heavy truck trailer
+      lateral_suspension_stiffness: [885000.0, 1515000.0, 1350000.0]   # [N/m] 0.75 x suspension_stiffness
+      lateral_suspension_damping: [16800.0, 28800.0, 25700.0]   # [N s/m] = suspension_damping
+      lateral_tyre_stiffness: [583333.3, 1166666.7, 1166666.7]   # [N/m] tyre_stiffness / 3
+      lateral_tyre_damping: [4000.0, 8000.0, 8000.0]   # [N s/m] = tyre_damping
+    sources:
+      track_width: >-
+        Assumption (TVDUM gives no track): Zhou & Chen (2014) Table 5, heavy truck, W1 = 1.10 m from the
+        centre line to each wheel, a 2.2 m track, within the 1.8-2.1 m of heavy-vehicle axles plus tyres.
+      tractor_roll_radius_of_gyration: >-
+        Assumption (TVDUM gives no roll inertia): Zhou & Chen (2014) Table 4, heavy truck, roll inertia over
+        mass of both bodies, sqrt(6300 / 3930) = 1.266 m and sqrt(25447 / 15700) = 1.273 m, taken as 1.27 m.
+      trailer_roll_radius_of_gyration: >-
+        As tractor_roll_radius_of_gyration.
+      lateral_suspension_stiffness: >-
+        Assumption (TVDUM gives no lateral springs): the ratio of Zhou & Chen's (2014) Table 4, where every
+        upper lateral spring is 0.75 x the upper vertical one (280 000 -> 210 000 N/m, ...), applied to
+        M4's suspension_stiffness.
+      lateral_suspension_damping: >-
+        Assumption: Zhou & Chen (2014) Table 4 give one upper damping for both directions; here
+        M4's suspension_damping.
+      lateral_tyre_stiffness: >-
+        Assumption: the ratio of Zhou & Chen's (2014) Table 4, where every lower lateral spring is about
+        1/3 of the lower vertical one (1 730 000 -> 577 000 N/m, ...), applied to M4's tyre_stiffness.
+      lateral_tyre_damping: >-
+        Assumption: Zhou & Chen (2014) Table 4 give one lower damping for both directions; here
+        M4's tyre_damping.
+  M5_3d:
+    spatial_of: M5
+    description: "spatial M5 (TVDUM's 23 DOFs: bounce, pitch, roll and lateral of each body, vertical and lateral of each wheel), M5's parameters with Zhou & Chen (2014) heavy-truck track, roll inertia and lateral-spring ratios"
+    model: tractor_semitrailer_3d
+    parameters:
+      track_width: 2.2   # [m] ZC14 Table 5 heavy truck (W1 = 1.10 m)
+      tractor_roll_radius_of_gyration: 1.27   # [m] ZC14 Table 4 heavy truck tractor
+      trailer_roll_radius_of_gyration: 1.27   # [m] ZC14 Table 4 heavy truck trailer
+      lateral_suspension_stiffness: [870000.0, 1530000.0, 1207500.0, 1207500.0]   # [N/m] 0.75 x suspension_stiffness
+      lateral_suspension_damping: [16500.0, 29100.0, 23000.0, 23000.0]   # [N s/m] = suspension_damping
+      lateral_tyre_stiffness: [583333.3, 1166666.7, 1166666.7, 1166666.7]   # [N/m] tyre_stiffness / 3
+      lateral_tyre_damping: [4000.0, 8000.0, 8000.0, 8000.0]   # [N s/m] = tyre_damping
+    sources:
+      track_width: >-
+        Assumption (TVDUM gives no track): Zhou & Chen (2014) Table 5, heavy truck, W1 = 1.10 m from the
+        centre line to each wheel, a 2.2 m track, within the 1.8-2.1 m of heavy-vehicle axles plus tyres.
+      tractor_roll_radius_of_gyration: >-
+        Assumption (TVDUM gives no roll inertia): Zhou & Chen (2014) Table 4, heavy truck, roll inertia over
+        mass of both bodies, sqrt(6300 / 3930) = 1.266 m and sqrt(25447 / 15700) = 1.273 m, taken as 1.27 m.
+      trailer_roll_radius_of_gyration: >-
+        As tractor_roll_radius_of_gyration.
+      lateral_suspension_stiffness: >-
+        Assumption (TVDUM gives no lateral springs): the ratio of Zhou & Chen's (2014) Table 4, where every
+        upper lateral spring is 0.75 x the upper vertical one (280 000 -> 210 000 N/m, ...), applied to
+        M5's suspension_stiffness.
+      lateral_suspension_damping: >-
+        Assumption: Zhou & Chen (2014) Table 4 give one upper damping for both directions; here
+        M5's suspension_damping.
+      lateral_tyre_stiffness: >-
+        Assumption: the ratio of Zhou & Chen's (2014) Table 4, where every lower lateral spring is about
+        1/3 of the lower vertical one (1 730 000 -> 577 000 N/m, ...), applied to M5's tyre_stiffness.
+      lateral_tyre_damping: >-
+        Assumption: Zhou & Chen (2014) Table 4 give one lower damping for both directions; here
+        M5's tyre_damping.
+  M6_3d:
+    spatial_of: M6
+    description: "spatial M6 (TVDUM's 27 DOFs: bounce, pitch, roll and lateral of each body, vertical and lateral of each wheel), M6's parameters with Zhou & Chen (2014) heavy-truck track, roll inertia and lateral-spring ratios"
+    model: tractor_semitrailer_3d
+    parameters:
+      track_width: 2.2   # [m] ZC14 Table 5 heavy truck (W1 = 1.10 m)
+      tractor_roll_radius_of_gyration: 1.27   # [m] ZC14 Table 4 heavy truck tractor
+      trailer_roll_radius_of_gyration: 1.27   # [m] ZC14 Table 4 heavy truck trailer
+      lateral_suspension_stiffness: [885000.0, 1515000.0, 1005000.0, 1005000.0, 1005000.0]   # [N/m] 0.75 x suspension_stiffness
+      lateral_suspension_damping: [16800.0, 28800.0, 19200.0, 19200.0, 19200.0]   # [N s/m] = suspension_damping
+      lateral_tyre_stiffness: [583333.3, 1166666.7, 1166666.7, 1166666.7, 1166666.7]   # [N/m] tyre_stiffness / 3
+      lateral_tyre_damping: [4000.0, 8000.0, 8000.0, 8000.0, 8000.0]   # [N s/m] = tyre_damping
+    sources:
+      track_width: >-
+        Assumption (TVDUM gives no track): Zhou & Chen (2014) Table 5, heavy truck, W1 = 1.10 m from the
+        centre line to each wheel, a 2.2 m track, within the 1.8-2.1 m of heavy-vehicle axles plus tyres.
+      tractor_roll_radius_of_gyration: >-
+        Assumption (TVDUM gives no roll inertia): Zhou & Chen (2014) Table 4, heavy truck, roll inertia over
+        mass of both bodies, sqrt(6300 / 3930) = 1.266 m and sqrt(25447 / 15700) = 1.273 m, taken as 1.27 m.
+      trailer_roll_radius_of_gyration: >-
+        As tractor_roll_radius_of_gyration.
+      lateral_suspension_stiffness: >-
+        Assumption (TVDUM gives no lateral springs): the ratio of Zhou & Chen's (2014) Table 4, where every
+        upper lateral spring is 0.75 x the upper vertical one (280 000 -> 210 000 N/m, ...), applied to
+        M6's suspension_stiffness.
+      lateral_suspension_damping: >-
+        Assumption: Zhou & Chen (2014) Table 4 give one upper damping for both directions; here
+        M6's suspension_damping.
+      lateral_tyre_stiffness: >-
+        Assumption: the ratio of Zhou & Chen's (2014) Table 4, where every lower lateral spring is about
+        1/3 of the lower vertical one (1 730 000 -> 577 000 N/m, ...), applied to M6's tyre_stiffness.
+      lateral_tyre_damping: >-
+        Assumption: Zhou & Chen (2014) Table 4 give one lower damping for both directions; here
+        M6's tyre_damping.
+  M7_3d:
+    spatial_of: M7
+    description: "spatial M7 (TVDUM's 31 DOFs: bounce, pitch, roll and lateral of each body, vertical and lateral of each wheel), M7's parameters with Zhou & Chen (2014) heavy-truck track, roll inertia and lateral-spring ratios"
+    model: tractor_semitrailer_3d
+    parameters:
+      track_width: 2.2   # [m] ZC14 Table 5 heavy truck (W1 = 1.10 m)
+      tractor_roll_radius_of_gyration: 1.27   # [m] ZC14 Table 4 heavy truck tractor
+      trailer_roll_radius_of_gyration: 1.27   # [m] ZC14 Table 4 heavy truck trailer
+      lateral_suspension_stiffness: [885000.0, 840000.0, 1515000.0, 1005000.0, 1005000.0, 1005000.0]   # [N/m] 0.75 x suspension_stiffness
+      lateral_suspension_damping: [16800.0, 16000.0, 28800.0, 19200.0, 19200.0, 19200.0]   # [N s/m] = suspension_damping
+      lateral_tyre_stiffness: [583333.3, 1166666.7, 1166666.7, 1166666.7, 1166666.7, 1166666.7]   # [N/m] tyre_stiffness / 3
+      lateral_tyre_damping: [4000.0, 8000.0, 8000.0, 8000.0, 8000.0, 8000.0]   # [N s/m] = tyre_damping
+    sources:
+      track_width: >-
+        Assumption (TVDUM gives no track): Zhou & Chen (2014) Table 5, heavy truck, W1 = 1.10 m from the
+        centre line to each wheel, a 2.2 m track, within the 1.8-2.1 m of heavy-vehicle axles plus tyres.
+      tractor_roll_radius_of_gyration: >-
+        Assumption (TVDUM gives no roll inertia): Zhou & Chen (2014) Table 4, heavy truck, roll inertia over
+        mass of both bodies, sqrt(6300 / 3930) = 1.266 m and sqrt(25447 / 15700) = 1.273 m, taken as 1.27 m.
+      trailer_roll_radius_of_gyration: >-
+        As tractor_roll_radius_of_gyration.
+      lateral_suspension_stiffness: >-
+        Assumption (TVDUM gives no lateral springs): the ratio of Zhou & Chen's (2014) Table 4, where every
+        upper lateral spring is 0.75 x the upper vertical one (280 000 -> 210 000 N/m, ...), applied to
+        M7's suspension_stiffness.
+      lateral_suspension_damping: >-
+        Assumption: Zhou & Chen (2014) Table 4 give one upper damping for both directions; here
+        M7's suspension_damping.
+      lateral_tyre_stiffness: >-
+        Assumption: the ratio of Zhou & Chen's (2014) Table 4, where every lower lateral spring is about
+        1/3 of the lower vertical one (1 730 000 -> 577 000 N/m, ...), applied to M7's tyre_stiffness.
+      lateral_tyre_damping: >-
+        Assumption: Zhou & Chen (2014) Table 4 give one lower damping for both directions; here
+        M7's tyre_damping.
   DIVINE_steel:
     description: "six-axle tractor semi-trailer of the DIVINE bridge tests, GVW 425 kN, steel leaf suspension (seed 002 Table 2 after Fu & Cebon 2002)"
     class: trailer_truck
@@ -960,8 +1193,7 @@ vehicles:
         springs act at the roll axes (lateral_spring_height 0).
       lateral_tyre_damping: >-
         Zhou & Chen (2014) Table 4, heavy truck: lower vertical/lateral damping 1200, 3900 and 4300 N s/m
-        per wheel (axle 3's cell is lost in the text; its vertical value, as for the other axles), 2 per
-        axle.
+        per wheel (one value for both directions), 2 per axle.
       track_width: >-
         Zhou & Chen (2014) Table 5, heavy truck: W1 = W2 = 1.10 m from the centre line to the left and the
         right axle blocks, so a 2.2 m track on every axle (the table gives no width for body 2's axle; taken
