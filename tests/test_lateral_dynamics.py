@@ -417,3 +417,54 @@ def test_yaw_frequency_of_a_body_on_its_lateral_springs_closed_form():
     with pytest.raises(ScenarioError) as err:
         rigid_truck_3d({**TRUCK, "yaw_inertia": 3.0e4})
     assert err.value.key == "parameters.yaw_inertia"
+
+
+def test_mode_acceleration_refused_for_imported_modes_mixing_lateral_and_vertical(tmp_path):
+    """An imported spine whose first vertical mode also moves the deck laterally (a coupled
+    mode, as a curved or asymmetric deck has): the static influence lines hold vertical loads
+    only, so mode acceleration would miss the quasi-static vertical response to the lateral
+    tyre forces.  It is refused, naming output.recovery; modal_sum runs."""
+    import dataclasses
+
+    from bridgevbi.bridge.spine import spine_modal_model
+
+    s = SPINE
+    deck = spine_modal_model(
+        s["spans"],
+        s["flexural_rigidity"],
+        s["mass_per_length"],
+        s["torsional_rigidity"],
+        s["polar_mass_moment"],
+        n_modes=s["modes"],
+        damping_ratio=s["damping_ratio"],
+        lateral_flexural_rigidity=s["lateral_flexural_rigidity"],
+    )
+    vertical = deck.attrs["mode_kind"].split(",").index("vertical")
+    lateral_shape, lateral_slope = deck.lateral_shape.copy(), deck.lateral_slope.copy()
+    lateral_shape[:, vertical] = 0.1 * deck.mode_shape[0][:, vertical]
+    lateral_slope[:, vertical] = 0.1 * deck.mode_slope[0][:, vertical]
+    mixed = dataclasses.replace(deck, lateral_shape=lateral_shape, lateral_slope=lateral_slope)
+    path = tmp_path / "mixed.nc"
+    mixed.to_dataset().to_netcdf(path)
+    sc = scenario({**TRUCK, **LATERAL}, bridge={"modal_file": str(path)})
+    with pytest.raises(ScenarioError) as err:
+        bridgevbi.simulate(sc)
+    assert err.value.key == "output.recovery"
+    sc["output"]["recovery"] = "modal_sum"
+    ds = bridgevbi.simulate(sc)
+    assert "lateral_contact_force" in ds
+
+
+def test_each_body_of_a_tractor_semitrailer_takes_its_own_spring_height():
+    """``trailer_lateral_spring_height`` couples the trailer's roll to its lateral DOF and
+    leaves the tractor's uncoupled; ``lateral_spring_height`` couples both."""
+    from bridgevbi.vehicles.database import vehicle_from_database
+
+    def coupling(model, body):
+        labels = list(model.dof_labels)
+        return model.stiffness[labels.index(f"{body}_roll"), labels.index(f"{body}_lateral")]
+
+    trailer_only = vehicle_from_database("heavy_truck_3d", {"trailer_lateral_spring_height": 1.0})
+    both = vehicle_from_database("heavy_truck_3d", {"lateral_spring_height": 1.0})
+    assert coupling(trailer_only, "tractor") == 0.0 and coupling(trailer_only, "trailer") != 0.0
+    assert coupling(both, "tractor") != 0.0 and coupling(both, "trailer") == coupling(trailer_only, "trailer")

@@ -97,11 +97,13 @@ def validate_modal_arrays(
     key: str = "modal_file",
     frequency_key: str | None = None,
     rotation_shape: ArrayLike | None = None,
+    lateral_shape: ArrayLike | None = None,
 ) -> ModalArrays:
     """Check and normalise the arrays of a modal model.
 
-    ``rotation_shape`` (x, mode), a spine model's rotations in file order: a mode with
-    rotations but no vertical ordinate is a torsional mode, not a missing column.
+    ``rotation_shape`` and ``lateral_shape`` (x, mode), a spine model's rotations and
+    lateral ordinates in file order: a mode with them but no vertical ordinate is a
+    torsional or lateral mode (which tyres with lateral springs excite), not a missing column.
 
     ``key`` prefixes the errors of ``x`` and ``mode_shape``; ``frequency_key`` (default
     ``key``) those of ``frequency``, ``damping_ratio`` and ``modal_mass``, which a CSV model
@@ -147,8 +149,9 @@ def validate_modal_arrays(
     if not np.all(np.isfinite(shape)):
         raise ScenarioError(f"{key}.mode_shape", "mode shape ordinates must be finite")
     moving = np.any(shape != 0.0, axis=(0, 1))
-    if rotation_shape is not None and np.shape(rotation_shape) == (x.size, freq.size):
-        moving |= np.any(np.asarray(rotation_shape, float) != 0.0, axis=0)
+    for other in (rotation_shape, lateral_shape):
+        if other is not None and np.shape(other) == (x.size, freq.size):
+            moving |= np.any(np.asarray(other, float) != 0.0, axis=0)
     still = np.flatnonzero(~moving)
     if still.size:
         # a vertical shape that is zero along every lane: a lateral or torsional mode of a
@@ -438,6 +441,7 @@ def from_dataset(
         modal_mass=modal_mass,
         key=key,
         rotation_shape=get("rotation_shape", ("x", "mode")),
+        lateral_shape=get("lateral_shape", ("x", "mode")),
     )
     order = arrays["order"]
     scale = 1.0 if modal_mass is None else 1.0 / np.sqrt(modal_mass[order])

@@ -491,16 +491,19 @@ def rigid_truck_3d(
     )
 
 
-def _spring_height(params: Mapping[str, Any], key: str) -> float:
-    """``lateral_spring_height`` [m] (default 0), only with lateral DOFs."""
-    if "lateral_spring_height" not in params:
+def _spring_height(params: Mapping[str, Any], key: str, body: str = "") -> float:
+    """``<body>_lateral_spring_height`` or else ``lateral_spring_height`` [m] (default 0),
+    only with lateral DOFs."""
+    names = [f"{body}_lateral_spring_height"] if body else []
+    names.append("lateral_spring_height")
+    name = next((n for n in names if n in params), None)
+    if name is None:
         return 0.0
     if not any(f"lateral_tyre_stiffness{side}" in params for side in ("", "_left", "_right")):
         raise ScenarioError(
-            f"{key}.lateral_spring_height",
-            "given without lateral_tyre_stiffness: the vehicle has no lateral DOFs",
+            f"{key}.{name}", "given without lateral_tyre_stiffness: the vehicle has no lateral DOFs"
         )
-    return number_field(params, "lateral_spring_height", key, "m")
+    return number_field(params, name, key, "m")
 
 
 def _yaw_inertia(params: Mapping[str, Any], name: str, key: str) -> float:
@@ -678,7 +681,8 @@ def tractor_semitrailer_3d(
     ``tractor_roll_radius_of_gyration``, ``trailer_roll_radius_of_gyration`` [m]), and the
     optional ``axle_roll_inertia``, ``suspension_spacing``, per-side
     ``<quantity>_left``/``_right`` lists and lateral keys of :func:`rigid_truck_3d`
-    (``lateral_spring_height`` for both bodies, ``tractor_yaw_inertia`` and
+    (``lateral_spring_height`` for both bodies, or ``tractor_lateral_spring_height`` and
+    ``trailer_lateral_spring_height`` for each, ``tractor_yaw_inertia`` and
     ``trailer_yaw_inertia`` [kg m²] for their optional yaw DOFs; the fifth wheel couples
     the bodies vertically only, as Zhou & Chen's 19 DOFs).
     """
@@ -690,6 +694,8 @@ def tractor_semitrailer_3d(
         "trailer_roll_radius_of_gyration",
         "tractor_yaw_inertia",
         "trailer_yaw_inertia",
+        "tractor_lateral_spring_height",
+        "trailer_lateral_spring_height",
     }
     check_keys(params, _TRACTOR_KEYS | _SPATIAL_AXLE_KEYS | spatial_keys, key, problem="unknown parameter")
     t = _tractor_semitrailer_parts(params, key)
@@ -700,7 +706,7 @@ def tractor_semitrailer_3d(
             _inertia(params, "tractor", "roll", t.tractor_mass, key),
             t.tractor_x,
             "tractor",
-            _spring_height(params, key),
+            _spring_height(params, key, "tractor"),
             _yaw_inertia(params, "tractor_yaw_inertia", key),
         ),
         SpatialBody(
@@ -709,7 +715,7 @@ def tractor_semitrailer_3d(
             _inertia(params, "trailer", "roll", t.trailer_mass, key),
             t.trailer_x,
             "trailer",
-            _spring_height(params, key),
+            _spring_height(params, key, "trailer"),
             _yaw_inertia(params, "trailer_yaw_inertia", key),
         ),
     ]
