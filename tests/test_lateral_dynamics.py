@@ -127,7 +127,7 @@ def test_lateral_frequencies_of_a_truck_on_rigid_ground_closed_form():
     """Two equal axles, h = 0: the lateral DOFs are a body on four upper springs k_u to four
     wheels of mass m_w on four tyres k_l.  In phase, the wheels and the body make a 2-DOF
     chain (m_b; 4 m_w; 4 k_u, 4 k_l); the three wheel patterns that pull the body by nothing
-    vibrate alone at √((k_u + k_l)/m_w)."""
+    vibrate alone at √((k_u + k_l)/m_w).  Measured 1.3e-16 (round-off; tolerance 1e-10)."""
     params = {
         **TRUCK,
         "axle_masses": 700.0,
@@ -312,7 +312,7 @@ def test_an_oncoming_truck_is_the_same_truck_turned_round():
     one's, by the mode's symmetry s (φ(L − x) = s φ(x)): s for vertical modes, −s for
     torsional and lateral ones (θ and v change sign with y), within 5e-4 of its peak (the
     road grids of the two runs are not each other's mirror); the lateral tyre forces, in
-    the deck's axes, change sign."""
+    the deck's axes, change sign.  Measured 7.0e-5 (modes) and 1.0e-5 (forces)."""
     params = {**TRUCK, **LATERAL, "lateral_spring_height": 0.8}
     bump = {"kind": "bump", "length": BUMP["length"], "height": BUMP["height"]}
     L = SPINE["spans"][0]
@@ -393,7 +393,7 @@ def test_yaw_frequency_of_a_body_on_its_lateral_springs_closed_form():
     axles ±2 m from it (equal springs: yaw does not couple to the lateral translation) and
     tyres too stiff to yield (1e12 N/m laterally), the yaw frequency is
     √(Σ k_u (x_a − x_b)² / I_z) / 2π over the four springs, within 1e-5 (the tyres' and
-    wheels' share); without yaw_inertia there is no yaw DOF."""
+    wheels' share; measured 2.0e-7); without yaw_inertia there is no yaw DOF."""
     params = {
         **TRUCK,
         "axle_masses": 700.0,

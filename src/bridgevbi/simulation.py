@@ -751,12 +751,8 @@ def vertical_part(event: PreparedEvent, result: SolverResult) -> tuple[SolverRes
             event.contact_lane,
             p.static_force,
         )
-    counts = (
-        np.add.reduceat(vertical.astype(np.int64), p.con_ptr[:-1])
-        if p.con_ptr.size > 1
-        else np.zeros(0, np.int64)
-    )
-    con_ptr = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
+    # each vehicle's first vertical contact: the vertical contacts before its first contact
+    con_ptr = np.concatenate([[0], np.cumsum(vertical)]).astype(np.int64)[p.con_ptr]
     return dataclasses.replace(result, contact_forces=result.contact_forces.select(vertical)), (
         p.front_position,
         p.direction,

@@ -1135,7 +1135,7 @@ def _coupled_kernel(inp: KernelInputs, modal_solve: int, unilateral: bool) -> Hi
         inp.amat_ptr,
     )
     Mf, Cf, Khinv, Af, Yf = inp.Mf, inp.Cf, inp.Khinv, inp.Af, inp.Yf
-    ck, cc, W, pw = inp.ck, inp.cc, inp.W, inp.pw
+    ck, cc, W, pw, cpair = inp.ck, inp.cc, inp.W, inp.pw, inp.cpair
     nm = omega.size
     V = inp.lane.size
     NC = inp.coff.size
@@ -1257,7 +1257,6 @@ def _coupled_kernel(inp: KernelInputs, modal_solve: int, unilateral: bool) -> Hi
                         pc += Yf[co + (c - c0) * nc + (cp - c0)] * ev[cp]
                     P[pw[c] + n] = pc
                 if unilateral:
-                    cpair = inp.cpair
                     for c in range(c0, c1):
                         if cpair[c] >= 0:
                             continue  # a lateral contact: below, with its wheel

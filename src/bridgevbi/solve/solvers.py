@@ -138,7 +138,11 @@ def _kernel_array(value: NDArray[_ScalarT]) -> NDArray[_ScalarT]:
 
 
 def kernel_inputs(
-    problem: Problem, newmark: NewmarkParameters, models: Sequence[VehicleModel], store_vehicle: bool
+    problem: Problem,
+    newmark: NewmarkParameters,
+    models: Sequence[VehicleModel],
+    store_vehicle: bool,
+    layout: tuple[IntArray, IntArray, IntArray] | None = None,
 ) -> KernelInputs:
     """The one argument bundle of the kernels for an event.
 
@@ -152,6 +156,8 @@ def kernel_inputs(
         The vehicles, in the order of ``problem`` (their matrices are flattened here).
     store_vehicle : bool
         Whether the vehicle DOFs' histories are kept.
+    layout : tuple, optional
+        ``ContactForces.layout(problem.active, problem.con_ptr)``, when the caller has it.
 
     Returns
     -------
@@ -170,7 +176,7 @@ def kernel_inputs(
     _, Ysf = _blocks(Ys)
     amat_ptr, Af = _blocks([m.contact_attachment for m in models])
     leaf_ptr, leaf_off, leaf_vec, leaf_ff, leaf_beta = _leaf_springs(models)
-    start, first, count = ContactForces.layout(problem.active, problem.con_ptr)
+    start, first, count = layout or ContactForces.layout(problem.active, problem.con_ptr)
     k = _kernel_array
     return KernelInputs(
         n_steps=int(problem.n_steps),
@@ -252,13 +258,13 @@ def _run(
     store_vehicle: bool,
     *extra: float | int | bool,
 ) -> SolverResult:
-    inputs = kernel_inputs(problem, newmark, models, store_vehicle)
+    # the windows the kernel writes the contact forces into
+    layout = ContactForces.layout(problem.active, problem.con_ptr)
+    inputs = kernel_inputs(problem, newmark, models, store_vehicle, layout)
     start = _time.perf_counter()
     q, qd, qdd, z, zd, zdd, forces, iterations = kernel(inputs, *extra)
     wall = _time.perf_counter() - start
-    windows = ContactForces(
-        forces, *ContactForces.layout(problem.active, problem.con_ptr), int(problem.n_steps)
-    )
+    windows = ContactForces(forces, *layout, int(problem.n_steps))
     return SolverResult(
         q,
         qd,

@@ -384,7 +384,7 @@ def _spatial_axles(
         else masses * (track / 2) ** 2
     )
     values = {k: _sides(params, k, n, key) for k in _SIDED_KEYS}
-    lateral = any(f"lateral_tyre_stiffness{side}" in params for side in ("", "_left", "_right"))
+    lateral = _has_lateral_tyres(params)
     stray = [k for k in params if k.startswith("lateral_") and k != "lateral_spring_height"]
     if stray and not lateral:
         raise ScenarioError(
@@ -491,30 +491,35 @@ def rigid_truck_3d(
     )
 
 
-def _spring_height(params: Mapping[str, Any], key: str, body: str = "") -> float:
-    """``<body>_lateral_spring_height`` or else ``lateral_spring_height`` [m] (default 0),
-    only with lateral DOFs."""
-    names = [f"{body}_lateral_spring_height"] if body else []
-    names.append("lateral_spring_height")
+def _has_lateral_tyres(params: Mapping[str, Any]) -> bool:
+    """Whether ``params`` give lateral tyres (per axle or per side): lateral DOFs."""
+    return any(f"lateral_tyre_stiffness{side}" in params for side in ("", "_left", "_right"))
+
+
+def _lateral_body_value(
+    params: Mapping[str, Any], names: Sequence[str], key: str, unit: str, **kind: bool
+) -> float:
+    """The first of ``names`` given (a body's lateral-DOF quantity), default 0; refused
+    without lateral tyres, which it would not act on."""
     name = next((n for n in names if n in params), None)
     if name is None:
         return 0.0
-    if not any(f"lateral_tyre_stiffness{side}" in params for side in ("", "_left", "_right")):
+    if not _has_lateral_tyres(params):
         raise ScenarioError(
             f"{key}.{name}", "given without lateral_tyre_stiffness: the vehicle has no lateral DOFs"
         )
-    return number_field(params, name, key, "m")
+    return number_field(params, name, key, unit, **kind)
+
+
+def _spring_height(params: Mapping[str, Any], key: str, body: str = "") -> float:
+    """``<body>_lateral_spring_height`` or else ``lateral_spring_height`` [m] (default 0)."""
+    names = [f"{body}_lateral_spring_height", "lateral_spring_height"] if body else ["lateral_spring_height"]
+    return _lateral_body_value(params, names, key, "m")
 
 
 def _yaw_inertia(params: Mapping[str, Any], name: str, key: str) -> float:
-    """A body's yaw inertia [kg m²] (default 0: no yaw DOF), only with lateral DOFs."""
-    if name not in params:
-        return 0.0
-    if not any(f"lateral_tyre_stiffness{side}" in params for side in ("", "_left", "_right")):
-        raise ScenarioError(
-            f"{key}.{name}", "given without lateral_tyre_stiffness: the vehicle has no lateral DOFs"
-        )
-    return number_field(params, name, key, "kg m^2", positive=True)
+    """A body's yaw inertia [kg m²] (default 0: no yaw DOF)."""
+    return _lateral_body_value(params, [name], key, "kg m^2", positive=True)
 
 
 def _axles(
